@@ -1,0 +1,1 @@
+"""Benchmarks (``make bench``): each ``bench_*.py`` measures a figure beside a baseline."""

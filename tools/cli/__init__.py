@@ -1,0 +1,1 @@
+"""The ``wavepilot`` command line. Each ``cmd_*.py`` module here adds one subcommand."""

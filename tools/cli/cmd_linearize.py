@@ -1,0 +1,51 @@
+"""``wavepilot linearize``: equilibrium and linear models (2.25)-(2.29), (4.1)-(4.3)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from tools.cli.common import add_output_args, emit
+from tools.cli.s175_args import add_s175_args, s175_params_from
+from tools.linearize import find_equilibrium, linearize
+
+__all__ = ["register"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("linearize", help="equilibrium and linear model of the S175",
+                       description="Find a straight-run or steady-turn equilibrium and print "
+                                   "the linear models (2.25)-(2.29) and (4.1)-(4.3).")
+    add_s175_args(p)
+    p.add_argument("--u", type=float, default=7.0, help="approach speed u [m/s] (with --trim)")
+    p.add_argument("--delta-deg", type=float, default=0.0, help="rudder angle [deg]; non-zero "
+                   "gives the steady turn")
+    shaft = p.add_mutually_exclusive_group()
+    shaft.add_argument("--trim", action="store_true",
+                       help="shaft speed that keeps u steady straight ahead (default)")
+    shaft.add_argument("--n-rpm", type=float, default=None, help="fix the shaft speed [rpm]")
+    p.add_argument("--no-sway-in-e", action="store_true",
+                   help="drop v from e_dot in A6, as the printed (4.3) does")
+    add_output_args(p, plot=False)
+    p.set_defaults(func=run)
+
+
+def _fmt(mat: np.ndarray) -> str:
+    return "\n".join("  " + " ".join(f"{v: .5g}".rjust(12) for v in row) for row in mat)
+
+
+def run(args: argparse.Namespace) -> int:
+    params = s175_params_from(args)
+    delta = math.radians(args.delta_deg)
+    eq = find_equilibrium(params, delta_rad=delta, u_mps=None if args.n_rpm else args.u,
+                          n_rpm=args.n_rpm)
+    lin = linearize(params, eq, sway_in_e=not args.no_sway_in_e)
+    e = eq
+    text = (f"equilibrium: u={e.u_mps:.4f} m/s v={e.v_mps:.4f} m/s r={e.r_radps:.5f} rad/s "
+            f"phi={math.degrees(e.phi_rad):.3f} deg n={e.n_rpm:.4f} rpm "
+            f"delta={math.degrees(e.delta_rad):.2f} deg\n"
+            f"A (v, r, p, phi):\n{_fmt(lin.A)}\nB (delta [rad], n [rpm]):\n{_fmt(lin.B)}")
+    emit(args, lin.as_dict(), text)
+    return 0
