@@ -73,7 +73,7 @@ class DriftModel:
     def __init__(self, sea: SeaStateParams, drift: DriftParams) -> None:
         self.zeta_m = _mean_amplitude(sea, drift)
         self.wavelength_m = _mean_wavelength(sea, drift)
-        q = self.wavelength_m / L
+        q = min(self.wavelength_m / L, drift.wavelength_ratio_max)  # cubic fits: stay in range
         self.c_y = 0.46 + 6.83 * q - 11.65 * q**2 + 8.44 * q**3  # (2.36)
         self.c_n = 0.11 + 0.68 * q - 0.79 * q**2 + 0.21 * q**3  # (2.37)
         base = 0.5 * RHO * G * L * self.zeta_m**2

@@ -96,6 +96,10 @@ class DriftParams:
     mean_wavelength: Literal["peak", "mean-period", "zero-crossing"] = param(
         "peak", "-", None,
         "lambda in (2.36)-(2.37) from Tp (peak), T1 (mean-period) or Tz (zero-crossing)")
+    wavelength_ratio_max: float = param(
+        2.0, "-", (0.1, 20.0),
+        "lambda/L is clamped to this in the cubic regressions (2.36)-(2.37), which blow up "
+        "beyond the range they were fitted on (lambda/L = 2: Tp = 14.9 s for the S175)")
 
 
 @dataclass(frozen=True, slots=True)
