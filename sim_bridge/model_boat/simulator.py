@@ -1,0 +1,124 @@
+"""Thin stepper around the model-boat plant, trim, and the 2-DoF design model (2.23)-(2.24)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from sim_bridge.model_boat.model import N_STATES, ModelBoatDomainError, make_core
+from sim_bridge.model_boat.params import ModelBoatParams
+
+__all__ = ["DesignModel", "ExternalLoads3", "ModelBoatSimulator", "design_model",
+           "initial_state", "trim_propeller_rpm"]
+
+ExternalLoads3 = Callable[[float, Sequence[float]], Sequence[float]]  # (t, x) -> (X, Y, N)
+_ZERO3 = (0.0, 0.0, 0.0)
+
+
+def initial_state(u_mps: float, *, x_m: float = 0.0, y_m: float = 0.0, psi_rad: float = 0.0,
+                  v_mps: float = 0.0, r_radps: float = 0.0) -> list[float]:
+    """``[u v r x y psi]`` for a run starting at speed ``u``."""
+    return [u_mps, v_mps, r_radps, x_m, y_m, psi_rad]
+
+
+class ModelBoatSimulator:
+    """Fixed-step RK4 of the hull plant; inputs are held over a step (zero-order hold).
+
+    ``t`` and ``x`` (a list of 6 floats) are its only state. ``loads(t, x) -> (X, Y, N)`` adds
+    external forces (a current, a push); it is evaluated at t, t + h/2 and t + h.
+    """
+
+    def __init__(self, params: ModelBoatParams, x0: Sequence[float], dt: float = 0.01, *,
+                 loads: ExternalLoads3 | None = None, t0: float = 0.0) -> None:
+        if len(x0) != N_STATES:
+            raise ModelBoatDomainError(f"model boat: initial state needs 6 values, "
+                                       f"got {len(x0)}")
+        if not (dt > 0.0 and math.isfinite(dt)):
+            raise ValueError(f"model boat simulator: dt must be positive and finite, got {dt!r}")
+        self.params, self.dt, self.loads = params, float(dt), loads
+        self._core = make_core(params)
+        self.t = float(t0)
+        self.x: list[float] = [float(v) for v in x0]
+
+    @property
+    def state(self) -> np.ndarray:
+        return np.array(self.x)
+
+    def _tau(self, t: float, x: Sequence[float]) -> Sequence[float]:
+        return _ZERO3 if self.loads is None else self.loads(t, x)
+
+    def step(self, delta_port: float, delta_stbd: float, n_port: float, n_stbd: float
+             ) -> list[float]:
+        """Advance by ``dt`` with actual rudder angles [rad] and propeller speeds [rpm]."""
+        core, h, t, x = self._core, self.dt, self.t, self.x
+        inp = (delta_port, delta_stbd, n_port, n_stbd)
+        tau0 = self._tau(t, x)
+        k1 = core(*x, *inp, *tau0)
+        x2 = [a + 0.5 * h * b for a, b in zip(x, k1, strict=True)]
+        tau_mid = self._tau(t + 0.5 * h, x2)
+        k2 = core(*x2, *inp, *tau_mid)
+        x3 = [a + 0.5 * h * b for a, b in zip(x, k2, strict=True)]
+        k3 = core(*x3, *inp, *tau_mid)
+        x4 = [a + h * b for a, b in zip(x, k3, strict=True)]
+        k4 = core(*x4, *inp, *self._tau(t + h, x4))
+        h6 = h / 6.0
+        self.x = [a + h6 * (b + 2.0 * c + 2.0 * d + e)
+                  for a, b, c, d, e in zip(x, k1, k2, k3, k4, strict=True)]
+        self.t = t + h
+        return self.x
+
+
+def trim_propeller_rpm(params: ModelBoatParams, u_mps: float) -> float:
+    """Equal propeller speed [rpm] that holds ``u`` straight ahead (u_dot = 0, rudders 0)."""
+    if not 0.05 <= u_mps <= 3.0:
+        raise ValueError(f"model boat trim: speed u = {u_mps!r} m/s outside [0.05, 3] m/s")
+    core = make_core(params)
+
+    def surge_accel(n: float) -> float:
+        return core(u_mps, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, n, n)[0]
+
+    hi = params.propeller.n_max_rpm
+    if surge_accel(hi) < 0.0:
+        raise ValueError(f"model boat trim: u = {u_mps} m/s needs more than n_max = {hi} rpm")
+    return float(brentq(surge_accel, 0.0, hi, xtol=1e-9))
+
+
+@dataclass(frozen=True, slots=True)
+class DesignModel:
+    """(2.23)-(2.24) at speed u: v_dot = a11 v + a12 r + b1 delta, r_dot = a21 v + a22 r + b2 delta.
+
+    ``delta`` is the common angle of both rudders [rad]; both propellers at ``n_rpm``.
+    """
+
+    u_mps: float
+    n_rpm: float
+    a11: float
+    a12: float
+    a21: float
+    a22: float
+    b1: float
+    b2: float
+
+    def as_dict(self) -> dict[str, float]:
+        return {k: getattr(self, k) for k in self.__slots__}  # type: ignore[attr-defined]
+
+
+def design_model(params: ModelBoatParams, u_mps: float, *, step: float = 1e-5) -> DesignModel:
+    """Linearise the plant by central differences at the straight run with trim propellers."""
+    n = trim_propeller_rpm(params, u_mps)
+    core = make_core(params)
+
+    def sway_yaw(v: float, r: float, d: float) -> tuple[float, float]:
+        out = core(u_mps, v, r, 0.0, 0.0, 0.0, d, d, n, n)
+        return out[1], out[2]
+
+    cols = []
+    for dv, dr, dd in ((step, 0, 0), (0, step, 0), (0, 0, step)):
+        plus, minus = sway_yaw(dv, dr, dd), sway_yaw(-dv, -dr, -dd)
+        cols.append([(a - b) / (2.0 * step) for a, b in zip(plus, minus, strict=True)])
+    (a11, a21), (a12, a22), (b1, b2) = cols
+    return DesignModel(u_mps, n, a11, a12, a21, a22, b1, b2)
