@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -28,6 +29,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     shaft.add_argument("--n-rpm", type=float, default=None, help="fix the shaft speed [rpm]")
     p.add_argument("--no-sway-in-e", action="store_true",
                    help="drop v from e_dot in A6, as the printed (4.3) does")
+    p.add_argument("--write-config", type=Path, default=None, metavar="FILE",
+                   help="write the MPC's linear models M1/M2/M3 (Table 4.2: delta_0 = 0, "
+                        "+15, -15 deg) and r_c (4.15) at this shaft speed as TOML table "
+                        "speed_<u>mps in FILE (other speeds' tables are kept)")
     add_output_args(p, plot=False)
     p.set_defaults(func=run)
 
@@ -36,8 +41,27 @@ def _fmt(mat: np.ndarray) -> str:
     return "\n".join("  " + " ".join(f"{v: .5g}".rjust(12) for v in row) for row in mat)
 
 
+def _write_config(args: argparse.Namespace, params) -> int:
+    from tools.codegen.model_config import model_set, model_set_table, write_model_config
+
+    models = model_set(params, args.u, sway_in_e=not args.no_sway_in_e, n_rpm=args.n_rpm)
+    table = model_set_table(models.u_ref_mps if args.n_rpm else args.u)
+    header = ("S175 linear models for the MPC (Table 4.2), one table per approach speed, "
+              "written by\n  wavepilot linearize --u <speed> --write-config <this file>\n"
+              "States (e, psi_tilde, v, r, p, phi), inputs (delta [rad], n [rpm]), SI; "
+              "declared in\nfirmware_py/control/mpc/params.py (ModelSetParams).")
+    write_model_config(args.write_config, table, models, header)
+    text = (f"wrote [{table}] (M1, M2, M3; n = {models.n_ref_rpm:.4f} rpm, "
+            f"r_c = {models.r_c_radps:.5f} rad/s) to {args.write_config}")
+    emit(args, {"file": str(args.write_config), "table": table,
+                "n_ref_rpm": models.n_ref_rpm, "r_c_radps": models.r_c_radps}, text)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     params = s175_params_from(args)
+    if args.write_config is not None:
+        return _write_config(args, params)
     delta = math.radians(args.delta_deg)
     eq = find_equilibrium(params, delta_rad=delta, u_mps=None if args.n_rpm else args.u,
                           n_rpm=args.n_rpm)
