@@ -18,6 +18,11 @@ $(STAMP): pyproject.toml
 
 run: $(STAMP)
 	@mkdir -p $(OUT)
+	$(VENV)/bin/wavepilot sil --scenario waypoints --log $(OUT)/waypoints.wplog
+	$(VENV)/bin/wavepilot log export $(OUT)/waypoints.wplog --rrd $(OUT)/waypoints.rrd
+
+demo: $(STAMP)
+	@mkdir -p $(OUT)
 	$(VENV)/bin/wavepilot demo --out $(OUT)
 
 test: $(STAMP)

@@ -1,0 +1,155 @@
+"""The single composition root of the onboard software.
+
+``open_onboard`` reads ``config/onboard.toml``, opens the HAL backend *by name* through
+``hal.registry`` (so firmware never imports the simulator), builds the path, the follower
+(by name from ``FOLLOWERS``), its runner, the telemetry sink and the loop. ``main`` is the
+boat's entry point (``python -m firmware_py.main``, the systemd unit in docs/deploy/): it
+starts the child processes, then takes the real-time settings, then runs until SIGTERM.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import signal
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path as FsPath
+from typing import Any
+
+from firmware_py.config import (
+    DEFAULT_ONBOARD_CONFIG,
+    MissionParams,
+    OnboardParams,
+    load_mission,
+    load_onboard_params,
+)
+from firmware_py.control.base import PathFollower
+from firmware_py.control.fdbs import FdbsFollower, FdbsParams
+from firmware_py.follower_runner import InlineRunner, ProcessRunner
+from firmware_py.guidance.base import Path
+from firmware_py.guidance.straight import StraightLine
+from firmware_py.guidance.waypoints import WaypointPath
+from firmware_py.loop import OnboardLoop
+from firmware_py.rt import RtReport, setup_realtime, undo_realtime
+from firmware_py.telemetry.record import SAMPLE_FIELDS, VERSION
+from firmware_py.telemetry.sink import TelemetrySink
+from hal.base import Hal
+from hal.params import load_toml, to_mapping
+from hal.registry import open_hal
+
+__all__ = ["FOLLOWERS", "Onboard", "build_follower", "build_path", "log_header", "main",
+           "open_onboard"]
+
+# follower name -> (config table, Params class, follower class); the MPC registers here later
+FOLLOWERS: dict[str, tuple[str, type, type]] = {"fdbs": ("fdbs", FdbsParams, FdbsFollower)}
+
+
+def build_follower(name: str, config_path: str | FsPath) -> PathFollower:
+    """The follower ``name`` with its parameters from table ``[<name>]`` of the config."""
+    if name not in FOLLOWERS:
+        raise ValueError(f"unknown follower {name!r} (known: {', '.join(sorted(FOLLOWERS))})")
+    table, params_cls, cls = FOLLOWERS[name]
+    return cls(load_toml(params_cls, config_path, table))
+
+
+def build_path(m: MissionParams) -> Path:
+    if m.path == "line":
+        return StraightLine(m.line_x0_m, m.line_y0_m, m.line_chi_rad)
+    return WaypointPath(m.waypoints_m, m.acceptance_radius_m)
+
+
+def path_geometry(m: MissionParams) -> dict[str, Any]:
+    if m.path == "line":
+        return {"kind": "line", "x0_m": m.line_x0_m, "y0_m": m.line_y0_m,
+                "chi_deg": math.degrees(m.line_chi_rad)}
+    return {"kind": "waypoints", "points_m": [list(p) for p in m.waypoints_m],
+            "acceptance_radius_m": m.acceptance_radius_m}
+
+
+def log_header(params: OnboardParams, mission: MissionParams, follower: PathFollower,
+               extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The log's header record: format, sample layout, configuration, path."""
+    return {"format": "wavepilot-log", "version": VERSION,
+            "created_unix_s": time.time(),
+            "fields": [{"name": n, "code": c, "unit": u} for n, c, u in SAMPLE_FIELDS],
+            "tick_s": params.loop.tick_s, "onboard": to_mapping(params),
+            "mission": to_mapping(mission), "path": path_geometry(mission),
+            "follower": {"name": follower.name, "period_s": follower.period_s},
+            **(extra or {})}
+
+
+@dataclass
+class Onboard:
+    """The assembled system; ``close()`` releases everything in the right order."""
+
+    loop: OnboardLoop
+    hal: Hal
+    runner: Any
+    sink: TelemetrySink
+    rt: RtReport | None = None
+
+    def close(self) -> None:
+        if self.rt is not None:
+            undo_realtime(self.rt)
+            self.rt = None
+        self.runner.close()
+        self.sink.close()
+        self.hal.close()
+
+
+def open_onboard(config_path: str | FsPath = DEFAULT_ONBOARD_CONFIG, *,
+                 hal_options: dict[str, Any] | None = None, hal: Hal | None = None,
+                 mission: MissionParams | None = None, log_path: str | FsPath | None = None,
+                 realtime: bool = False, params: OnboardParams | None = None,
+                 header_extra: dict[str, Any] | None = None) -> Onboard:
+    """Build the onboard system (without real-time settings: see ``main``)."""
+    params = params or load_onboard_params(config_path)
+    mission = mission or load_mission(config_path)
+    follower = build_follower(params.follower, config_path)
+    path = build_path(mission)
+    hal = hal or open_hal(params.hal_backend, realtime=realtime, **(hal_options or {}))
+    kind = params.follower_runner
+    if kind == "process" or (kind == "auto" and realtime):
+        runner: Any = ProcessRunner(follower, lockstep=not realtime)
+    else:
+        runner = InlineRunner(follower)
+    header = log_header(params, mission, follower, header_extra)
+    lp = params.loop
+    if log_path is not None and realtime:
+        sink = TelemetrySink.with_writer_process(lp.telemetry_slots, log_path, header,
+                                                 lp.fsync_interval_s)
+    else:
+        sink = TelemetrySink.in_process(lp.telemetry_slots, log_path, header,
+                                        lp.fsync_interval_s)
+    loop = OnboardLoop(hal, params, path, runner, sink, mission.auto_prop_rpm)
+    return Onboard(loop, hal, runner, sink)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The boat's entry point: run until SIGTERM/SIGINT (or ``--duration``)."""
+    ap = argparse.ArgumentParser(prog="python -m firmware_py.main",
+                                 description="Wavepilot onboard real-time loop")
+    ap.add_argument("--config", type=FsPath, default=DEFAULT_ONBOARD_CONFIG)
+    ap.add_argument("--log", type=FsPath, required=True, help="onboard log (.wplog)")
+    ap.add_argument("--duration", type=float, default=0.0, help="seconds (0: until SIGTERM)")
+    args = ap.parse_args(argv)
+    onboard = open_onboard(args.config, log_path=args.log, realtime=True)
+    loop = onboard.loop
+    signal.signal(signal.SIGTERM, lambda *_: loop.stop())
+    signal.signal(signal.SIGINT, lambda *_: loop.stop())
+    onboard.rt = setup_realtime(onboard.loop.p.rt)
+    for w in onboard.rt.warnings:
+        print(f"wavepilot onboard: warning: {w}", file=sys.stderr)
+    ticks = math.inf if args.duration <= 0 else round(args.duration / loop.tick_s)
+    try:
+        while loop.ticks < ticks and not loop.stopped:
+            loop.run_ticks(int(min(1000, ticks - loop.ticks)))
+    finally:
+        onboard.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

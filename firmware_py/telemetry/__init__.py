@@ -1,0 +1,1 @@
+"""The onboard log: record format, telemetry ring, log file, writer process, sink."""

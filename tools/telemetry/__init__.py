@@ -1,0 +1,1 @@
+"""Operator-side telemetry: SIL runner and scenarios, log summary, rerun export."""
