@@ -28,10 +28,11 @@ import time
 from pathlib import Path
 from typing import Protocol
 
-from firmware_py.control.base import FollowerInput, FollowerOutput, PathFollower
+from firmware_py.control.base import FollowerInput, FollowerOutput, PathFollower, fallback_level
 
 __all__ = [
     "D_IN",
+    "D_LEVEL",
     "D_OUT",
     "ERR_BYTES",
     "ERR_OFFSET",
@@ -50,12 +51,12 @@ __all__ = [
 
 IN_FIELDS = ("t_s", "e_m", "psi_tilde_rad", "u_mps", "r_radps", "v_mps", "p_radps",
              "phi_rad", "kappa_1pm", "delta_rad", "n_rpm")
-# shared page: uint64 [in_seq, out_seq, reset_count, state]; float64 [16 inputs][4 outputs];
-# then 512 bytes of error text. state: 0 starting, 1 ready, 2 stop requested
+# shared page: uint64 [in_seq, out_seq, reset_count, state]; float64 [12 inputs][fallback
+# level][3 spare][4 outputs]; then 512 bytes of error text. state: 0 starting, 1 ready, 2 stop
 Q_IN, Q_OUT, Q_RESET, Q_READY = 0, 1, 2, 3
 STOP = 2
 POLL_S = 0.0005
-D_IN, D_OUT = 4, 20  # float64 indices (after the 4 uint64 words)
+D_IN, D_LEVEL, D_OUT = 4, 16, 20  # float64 indices (after the 4 uint64 words)
 ERR_OFFSET, ERR_BYTES = 8 * 24, 512
 SHM_SIZE = ERR_OFFSET + ERR_BYTES
 
@@ -67,6 +68,8 @@ class FollowerRunner(Protocol):
     period_s: float
     error: str | None
     late: int
+    level: int       # fallback level of the last result (control.base.FALLBACK_LEVELS)
+    exec_s: float    # compute time of the last step
 
     def reset(self) -> None: ...
 
@@ -85,6 +88,7 @@ class InlineRunner:
         self.name, self.period_s = follower.name, follower.period_s
         self.error: str | None = None
         self.late = 0
+        self.level, self.exec_s = 0, 0.0
         self._out: FollowerOutput | None = None
 
     def reset(self) -> None:
@@ -92,10 +96,13 @@ class InlineRunner:
         self._out, self.error = None, None
 
     def submit(self, inp: FollowerInput) -> None:
+        t0 = time.perf_counter()
         try:
             self._out = self.follower.step(inp)
+            self.level = fallback_level(self.follower.status())
         except Exception as exc:  # the loop must never crash on a controller
             self.error = f"{type(exc).__name__}: {exc}"[:ERR_BYTES]
+        self.exec_s = time.perf_counter() - t0
 
     def poll(self) -> FollowerOutput | None:
         out, self._out = self._out, None
@@ -119,6 +126,7 @@ class ProcessRunner:
         self.lockstep, self.timeout_s = lockstep, timeout_s
         self.error: str | None = None
         self.late = 0
+        self.level, self.exec_s = 0, 0.0
         fd, name = tempfile.mkstemp(prefix="wavepilot-follower-", dir=shm_dir or _shm_dir())
         self._path = Path(name)
         os.ftruncate(fd, SHM_SIZE)
@@ -173,11 +181,13 @@ class ProcessRunner:
         self._seen = seq
         self._pending = seq != q[Q_IN]
         d = self._d
+        self.exec_s = d[D_OUT + 3]
         if d[D_OUT + 2] != 0.0:
             raw = bytes(self._mm[ERR_OFFSET:ERR_OFFSET + ERR_BYTES]).rstrip(b"\0")
             self.error = raw.decode(errors="replace") or "follower worker error"
             return None
         n_c = d[D_OUT + 1]
+        self.level = int(d[D_LEVEL])
         return FollowerOutput(d[D_OUT], None if math.isnan(n_c) else n_c)
 
     def status(self) -> object:

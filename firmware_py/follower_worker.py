@@ -17,9 +17,10 @@ import sys
 import time
 from pathlib import Path
 
-from firmware_py.control.base import FollowerInput
+from firmware_py.control.base import FollowerInput, fallback_level
 from firmware_py.follower_runner import (
     D_IN,
+    D_LEVEL,
     D_OUT,
     ERR_BYTES,
     ERR_OFFSET,
@@ -73,6 +74,7 @@ def _step(follower: object, mm: mmap.mmap, d: memoryview) -> None:
         d[D_OUT] = out.delta_c_rad
         d[D_OUT + 1] = math.nan if out.n_c_rpm is None else out.n_c_rpm
         d[D_OUT + 2] = 0.0
+        d[D_LEVEL] = fallback_level(follower.status())  # type: ignore[attr-defined]
     except Exception as exc:  # reported to the loop, which trips its failsafe
         text = f"{type(exc).__name__}: {exc}".encode(errors="replace")[:ERR_BYTES]
         mm[ERR_OFFSET:ERR_OFFSET + ERR_BYTES] = text.ljust(ERR_BYTES, b"\0")

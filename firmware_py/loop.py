@@ -318,5 +318,6 @@ class OnboardLoop:
             self.rud_p, self.rud_s, self.tach_p, self.tach_s, self.op_rudder, self.op_throttle,
             c.rudder_port_v, c.rudder_stbd_v, c.prop_port_v, c.prop_stbd_v,
             self.lateness, self.exec_s, self.overruns, self.missed_ticks,
-            sh.clamped + sh.nonfinite + sa.clamped + sa.nonfinite, self.runner.late)
+            sh.clamped + sh.nonfinite + sa.clamped + sa.nonfinite, self.runner.late,
+            self.runner.level, self.runner.exec_s)
         ring.commit(off, KIND_SAMPLE, self.k)

@@ -10,10 +10,12 @@ starts the child processes, then takes the real-time settings, then runs until S
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import signal
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path as FsPath
 from typing import Any
@@ -36,22 +38,50 @@ from firmware_py.rt import RtReport, setup_realtime, undo_realtime
 from firmware_py.telemetry.record import SAMPLE_FIELDS, VERSION
 from firmware_py.telemetry.sink import TelemetrySink
 from hal.base import Hal
-from hal.params import load_toml, to_mapping
+from hal.params import load_toml, param, to_mapping
 from hal.registry import open_hal
 
-__all__ = ["FOLLOWERS", "Onboard", "build_follower", "build_path", "log_header", "main",
-           "open_onboard"]
+__all__ = ["FOLLOWERS", "MpcFollowerRef", "Onboard", "build_follower", "build_path",
+           "log_header", "main", "open_onboard"]
 
-# follower name -> (config table, Params class, follower class); the MPC registers here later
-FOLLOWERS: dict[str, tuple[str, type, type]] = {"fdbs": ("fdbs", FdbsParams, FdbsFollower)}
+
+@dataclass(frozen=True, slots=True)
+class MpcFollowerRef:
+    """``[mpc_follower]`` of the onboard config: which MPC profile the boat runs."""
+
+    profile: str = param("mpc_model_boat.toml", "-", None,
+                         "MPC profile file (relative to the onboard config), e.g. "
+                         "config/mpc_model_boat.toml")
+
+
+def _fdbs(config_path: str | FsPath) -> PathFollower:
+    return FdbsFollower(load_toml(FdbsParams, config_path, "fdbs"))
+
+
+def _mpc(config_path: str | FsPath) -> PathFollower:
+    """The MPC of ``[mpc_follower] profile``, with the ``[fdbs]`` follower as its fallback."""
+    from firmware_py.control.mpc.follower import MpcPathFollower  # scipy/osqp: only if used
+    from firmware_py.control.mpc.params import load_mpc_config
+
+    ref = load_toml(MpcFollowerRef, config_path, "mpc_follower")
+    profile = FsPath(ref.profile)
+    if not profile.is_absolute():
+        profile = FsPath(config_path).parent / profile
+    config = load_mpc_config(profile)
+    fdbs = load_toml(FdbsParams, config_path, "fdbs")
+    fallback = FdbsFollower(dataclasses.replace(fdbs, period_s=config.params.ts_s))
+    return MpcPathFollower(config, fallback=fallback)
+
+
+# follower name -> builder(onboard config path); each reads its own tables of that file
+FOLLOWERS: dict[str, Callable[[str | FsPath], PathFollower]] = {"fdbs": _fdbs, "mpc": _mpc}
 
 
 def build_follower(name: str, config_path: str | FsPath) -> PathFollower:
-    """The follower ``name`` with its parameters from table ``[<name>]`` of the config."""
+    """The follower ``name``, built from its tables of the onboard config."""
     if name not in FOLLOWERS:
         raise ValueError(f"unknown follower {name!r} (known: {', '.join(sorted(FOLLOWERS))})")
-    table, params_cls, cls = FOLLOWERS[name]
-    return cls(load_toml(params_cls, config_path, table))
+    return FOLLOWERS[name](config_path)
 
 
 def build_path(m: MissionParams) -> Path:

@@ -16,7 +16,7 @@ import math
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-__all__ = ["FollowerInput", "FollowerOutput", "PathFollower"]
+__all__ = ["FALLBACK_LEVELS", "FollowerInput", "FollowerOutput", "PathFollower", "fallback_level"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,6 +42,17 @@ class FollowerOutput:
 
     delta_c_rad: float
     n_c_rpm: float | None = None  # None: keep the set propeller speed
+
+
+# What produced a command, for logging: 0 the follower's own law; 1.. its fallback stages
+# (the MPC's chain: roll rows relaxed, shifted plan, fallback follower, safe command).
+FALLBACK_LEVELS = ("nominal", "relaxed", "shifted-plan", "fallback-follower", "safe-command")
+
+
+def fallback_level(status: object) -> int:
+    """``status.fallback_level`` where a follower reports one (the MPC), else 0 (nominal)."""
+    level = getattr(status, "fallback_level", 0)
+    return level if isinstance(level, int) and 0 <= level < len(FALLBACK_LEVELS) else 0
 
 
 @runtime_checkable

@@ -5,7 +5,7 @@ Every record, on disk and in the shared ring, is::
     offset  size  field
     0       2     magic b"WP"
     2       1     kind (1 header JSON, 2 sample, 3 event JSON)
-    3       1     format version (1)
+    3       1     format version (2)
     4       4     payload length P (uint32, little-endian)
     8       8     seq (uint64): the loop tick for samples and events, 0 for the header
     16      P     payload
@@ -27,7 +27,7 @@ __all__ = ["CRC_OFFSET", "HEADER", "KIND_EVENT", "KIND_HEADER", "KIND_SAMPLE", "
            "VERSION", "record_size"]
 
 MAGIC = b"WP"
-VERSION = 1
+VERSION = 2  # 2: follower_level and follower_exec_s added
 KIND_HEADER, KIND_SAMPLE, KIND_EVENT = 1, 2, 3
 HEADER = struct.Struct("<2sBBIQ")   # magic, kind, version, length, seq
 TRAILER = struct.Struct("<QI")      # seq, crc
@@ -73,6 +73,8 @@ SAMPLE_FIELDS: tuple[tuple[str, str, str], ...] = (
     ("missed_ticks", "I", "count"),
     ("sanitised", "I", "count"),
     ("follower_late", "I", "count"),
+    ("follower_level", "B", "FALLBACK_LEVELS index"),
+    ("follower_exec_s", "d", "s"),
 )
 SAMPLE = struct.Struct("<" + "".join(code for _, code, _ in SAMPLE_FIELDS))
 SAMPLE_SIZE = SAMPLE.size

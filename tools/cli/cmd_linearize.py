@@ -19,7 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("linearize", help="equilibrium and linear model of the S175",
                        description="Find a straight-run or steady-turn equilibrium and print "
                                    "the linear models (2.25)-(2.29) and (4.1)-(4.3).")
-    add_s175_args(p)
+    add_s175_args(p, models=("s175", "model-boat"))
     p.add_argument("--u", type=float, default=7.0, help="approach speed u [m/s] (with --trim)")
     p.add_argument("--delta-deg", type=float, default=0.0, help="rudder angle [deg]; non-zero "
                    "gives the steady turn")
@@ -58,7 +58,40 @@ def _write_config(args: argparse.Namespace, params) -> int:
     return 0
 
 
+def _run_boat(args: argparse.Namespace) -> int:
+    from sim_bridge.model_boat.params import load_model_boat_params
+    from tools.boat_linear import boat_model_set
+    from tools.codegen.model_config import model_set_table, write_model_config
+
+    config = None if args.config.name == "s175.toml" else args.config
+    params = load_model_boat_params(config) if config else load_model_boat_params()
+    models = boat_model_set(params, args.u)
+    lin = models.m1
+    if args.write_config is not None:
+        table = model_set_table(args.u)
+        header = ("Model-boat linear model for the MPC ((2.23)-(2.24) in the form (4.3); no roll),"
+                  " written by\n  wavepilot linearize --model model-boat --u <speed> "
+                  "--write-config <this file>\nDeclared in firmware_py/control/mpc/params.py "
+                  "(ModelSetParams).")
+        write_model_config(args.write_config, table, models, header)
+        emit(args, {"file": str(args.write_config), "table": table,
+                    "n_ref_rpm": models.n_ref_rpm}, f"wrote [{table}] to {args.write_config}")
+        return 0
+    a = np.array(lin.a6)[2:4, 2:4]
+    b = np.array(lin.b6)[2:4, :1]
+    payload = {"equilibrium": {"u_mps": lin.u_mps, "v_mps": 0.0, "r_radps": 0.0,
+                               "phi_rad": 0.0, "n_rpm": lin.n_rpm, "delta_rad": 0.0},
+               "states": ["v", "r"], "inputs": ["delta"], "A": a.tolist(), "B": b.tolist(),
+               "A6": [list(r) for r in lin.a6], "B6": [list(r) for r in lin.b6]}
+    text = (f"model boat at u={lin.u_mps:.3f} m/s, propellers {lin.n_rpm:.1f} rpm\n"
+            f"A (v, r):\n{_fmt(a)}\nB (delta [rad], both rudders):\n{_fmt(b)}")
+    emit(args, payload, text)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.model == "model-boat":
+        return _run_boat(args)
     params = s175_params_from(args)
     if args.write_config is not None:
         return _write_config(args, params)

@@ -31,6 +31,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scenarios", type=Path, default=DEFAULT_SCENARIOS, help="scenario file")
     p.add_argument("--onboard-config", type=Path, default=DEFAULT_ONBOARD_CONFIG)
     p.add_argument("--sim-config", type=Path, default=DEFAULT_SIM_CONFIG)
+    p.add_argument("--follower", default=None,
+                   help="path follower to run (firmware_py.main.FOLLOWERS: fdbs, mpc); "
+                        "default: the onboard config's")
     p.add_argument("--json", action="store_true", help="print machine-readable JSON")
     p.set_defaults(func=run)
 
@@ -62,7 +65,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--duration must be positive, got {args.duration}")
     res = run_sil(scenario, duration_s=args.duration, log_path=args.log,
                   realtime=args.realtime, onboard_config=args.onboard_config,
-                  sim_config=args.sim_config, rt_setup=not args.no_rt_setup)
+                  sim_config=args.sim_config, rt_setup=not args.no_rt_setup,
+                  follower=args.follower)
     for w in res.summary["warnings"]:
         print(f"wavepilot sil: warning: {w}", file=sys.stderr)
     emit(args, res.summary, _text(res.summary))

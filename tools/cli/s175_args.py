@@ -11,8 +11,9 @@ from sim_bridge.s175.params import DEFAULT_CONFIG, S175Params, load_s175_params
 __all__ = ["add_s175_args", "s175_params_from"]
 
 
-def add_s175_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--model", choices=["s175"], default="s175", help="ship model")
+def add_s175_args(parser: argparse.ArgumentParser,
+                  models: tuple[str, ...] = ("s175",)) -> None:
+    parser.add_argument("--model", choices=list(models), default="s175", help="ship model")
     parser.add_argument("--config", type=Path, default=DEFAULT_CONFIG,
                         help="S175 parameter file (default: config/s175.toml)")
     parser.add_argument("--delta-max-deg", type=float, default=None,

@@ -56,6 +56,8 @@ def _series(s: np.ndarray) -> dict[str, np.ndarray]:
         "errors/e_m": s["e_m"], "errors/psi_tilde_deg": deg(s["psi_tilde_rad"]),
         "mode/mode": s["mode"].astype(float), "mode/failsafes": s["failsafes"].astype(float),
         "timing/lateness_us": s["lateness_s"] * 1e6, "timing/exec_us": s["exec_s"] * 1e6,
+        "follower/fallback_level": s["follower_level"].astype(float),
+        "follower/exec_us": s["follower_exec_s"] * 1e6,
     }
 
 

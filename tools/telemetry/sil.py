@@ -98,12 +98,14 @@ def run_sil(scenario: Scenario, *, duration_s: float | None = None,
             log_path: str | Path | None = None, realtime: bool = False,
             onboard_config: str | Path = DEFAULT_ONBOARD_CONFIG,
             sim_config: str | Path = DEFAULT_SIM_CONFIG, rt_setup: bool = True,
-            keep_open: bool = False) -> SilRun:
+            keep_open: bool = False, follower: str | None = None) -> SilRun:
     """Run ``scenario``; in real time the loop process takes the RT settings it may."""
     duration = scenario.duration_s if duration_s is None else duration_s
     if not duration > 0.0:
         raise ValueError(f"duration must be positive, got {duration!r}")
     params = load_onboard_params(onboard_config)
+    if follower is not None:
+        params = replace_checked(params, "command line", follower=follower)
     if realtime and not rt_setup:
         params = replace_checked(params, rt={**_rt_off(params)})
     onboard = open_onboard(onboard_config, params=params, mission=scenario.mission,

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from firmware_py.control.base import FALLBACK_LEVELS
 from firmware_py.telemetry.logfile import LogContents
 from hal.types import Mode
 
@@ -53,6 +54,16 @@ def _commands(s: np.ndarray, header: dict[str, Any]) -> dict[str, Any]:
             "prop_v_max": float(max(s["v_prop_port"].max(), s["v_prop_stbd"].max()))}
 
 
+def _follower(s: np.ndarray, tick_s: float) -> dict[str, Any]:
+    """Which stage made the follower's commands, in AUTO: time per level and the switches."""
+    level = s["follower_level"][s["mode"] == int(Mode.AUTO)]
+    return {"time_in_level_s": {name: float(np.sum(level == k) * tick_s)
+                                for k, name in enumerate(FALLBACK_LEVELS)},
+            "level_changes": int(np.count_nonzero(np.diff(level.astype(np.int16))))
+            if level.size > 1 else 0,
+            "exec": _percentiles_us(s["follower_exec_s"][s["follower_exec_s"] > 0])}
+
+
 def summarize(log: LogContents) -> dict[str, Any]:
     """A JSON-ready summary (SI; ``*_deg`` keys in degrees)."""
     s, header = log.samples, log.header
@@ -85,5 +96,6 @@ def summarize(log: LogContents) -> dict[str, Any]:
         "sanitised": int(s["sanitised"][-1]), "follower_late": int(s["follower_late"][-1]),
         "lateness": _percentiles_us(s["lateness_s"]),
         "exec": _percentiles_us(s["exec_s"]),
+        "follower_fallbacks": _follower(s, tick_s),
     })
     return out

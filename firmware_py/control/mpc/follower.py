@@ -55,6 +55,14 @@ class MpcStatus:
     iterations_max: int
     solve_time_max_s: float
 
+    @property
+    def fallback_level(self) -> int:
+        """Index in ``FALLBACK_LEVELS`` (control/base.py) of the stage that made the command."""
+        return _LEVEL.get(self.source, 0)
+
+
+_LEVEL = {"mpc": 0, "mpc-relaxed": 1, "shifted-plan": 2, "fdbs": 3, "centred": 4}
+
 
 class MpcPathFollower:
     """A ``PathFollower`` solving the roll-constrained MPC each ``ts_s``."""
@@ -79,6 +87,11 @@ class MpcPathFollower:
         self._u_ref = np.array([0.0, p.n_ref_rpm][:p.n_inputs])
         self._nx = next(iter(self.qps.values())).layout.nx
         self.reset()
+
+    def __reduce__(self) -> tuple[type, tuple[MpcConfig, PathFollower | None]]:
+        """Pickle as (config, fallback): the solver is set up again where it is unpickled
+        (the onboard loop hands its follower to a worker process this way)."""
+        return (type(self), (self.config, self.fallback))
 
     # -- the PathFollower interface ---------------------------------------------------------
     def reset(self) -> None:

@@ -50,7 +50,7 @@ class LinearModelParams:
     phi_rad: float = param(0.0, "rad", (-1.0, 1.0), "heel at the equilibrium", edge="deg")
     delta_rad: float = param(0.0, "rad", (-1.0, 1.0), "rudder angle delta_0 of the equilibrium",
                              edge="deg")
-    n_rpm: float = param(66.85, "rpm", (0.0, 400.0), "shaft speed at the equilibrium")
+    n_rpm: float = param(66.85, "rpm", (0.0, 5000.0), "shaft speed at the equilibrium")
     a6: tuple[tuple[float, ...], ...] = param(_ZERO6, "SI", None,
                                               "A-bar (4.3), rows e, psi_tilde, v, r, p, phi")
     b6: tuple[tuple[float, ...], ...] = param(_ZERO62, "SI", None,
@@ -66,7 +66,7 @@ class ModelSetParams:
     """M1/M2/M3 of Table 4.2 at one approach speed, and the switching threshold r_c (4.15)."""
 
     u_ref_mps: float = param(7.0, "m/s", (0.1, 30.0), "straight-run speed the set was made at")
-    n_ref_rpm: float = param(66.85, "rpm", (0.0, 400.0), "shaft speed of that straight run")
+    n_ref_rpm: float = param(66.85, "rpm", (0.0, 5000.0), "shaft speed of that straight run")
     r_c_radps: float = param(0.0078, "rad/s", (1e-6, 1.0),
                              "|r| of the steady turn at delta = -10 deg (4.15)")
     sway_in_e: bool = param(True, "-", None, "A6 keeps v in e_dot = u psi_tilde + v")
@@ -123,11 +123,11 @@ class MpcParams:
                       "weight on (n - n_ref)^2, two-input R' = diag(c2, c3)")
     delta_max_rad: float = param(math.radians(35.0), "rad", (0.0, math.radians(45.0)),
                                  "rudder saturation (4.9)", edge="deg")
-    delta_rate_max_radps: float = param(math.radians(5.0), "rad/s", (1e-4, 1.0),
+    delta_rate_max_radps: float = param(math.radians(5.0), "rad/s", (1e-4, 5.0),
                                         "rudder rate limit; (4.10) uses it times T_s", edge="deg")
-    n_min_rpm: float = param(0.0, "rpm", (0.0, 400.0), "propeller speed lower bound (4.18)")
-    n_max_rpm: float = param(160.0, "rpm", (0.0, 400.0), "propeller speed upper bound (4.18)")
-    n_ref_rpm: float = param(66.8523, "rpm", (0.0, 400.0),
+    n_min_rpm: float = param(0.0, "rpm", (0.0, 5000.0), "propeller speed lower bound (4.18)")
+    n_max_rpm: float = param(160.0, "rpm", (0.0, 5000.0), "propeller speed upper bound (4.18)")
+    n_ref_rpm: float = param(66.8523, "rpm", (0.0, 5000.0),
                              "nominal shaft speed (held by one-input, penalised around by c3)")
     roll_constraint: Literal["none", "hard", "soft"] = param(
         "none", "-", None, "roll bound (4.11) hard, softened (5.1)-(5.2), or absent")
