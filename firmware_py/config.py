@@ -205,6 +205,19 @@ class OnboardParams:
         if self.loop.spin_s >= self.loop.tick_s:
             raise ValueError(f"loop.spin_s ({self.loop.spin_s}) must be below loop.tick_s "
                              f"({self.loop.tick_s})")
+        self._check_pi_within_sanitiser()
+
+    def _check_pi_within_sanitiser(self) -> None:
+        """The PI output limits must sit inside the sanitiser's: the sanitiser does not feed
+        back to the PI, so a tighter sanitiser would let the integrators wind up."""
+        o, r, q = self.output, self.rudder, self.prop
+        for name, pi_v, out_v, ok in (
+                ("rudder.v_max", r.v_max, o.rudder_v_max, r.v_max <= o.rudder_v_max),
+                ("prop.v_max", q.v_max, o.prop_v_max, q.v_max <= o.prop_v_max),
+                ("prop.v_min", q.v_min, o.prop_v_min, q.v_min >= o.prop_v_min)):
+            if not ok:
+                raise ValueError(f"{name} ({pi_v} V) lies outside the output sanitiser's "
+                                 f"limit ({out_v} V): the PI would wind up against it")
 
 
 def load_onboard_params(path: str | Path = DEFAULT_ONBOARD_CONFIG) -> OnboardParams:

@@ -141,6 +141,7 @@ class ProcessRunner:
         self._proc.stdin.write(pickle.dumps(follower))
         self._proc.stdin.close()
         self._seen = 0
+        self._stale = -1  # sequence number of a result computed before the last reset
         self._pending = False
         self._open = True
         self._wait_ready()
@@ -158,6 +159,8 @@ class ProcessRunner:
     def reset(self) -> None:
         self._q[Q_RESET] += 1
         self.error = None
+        if self._pending:  # the step in flight predates the reset: drop its result
+            self._stale = self._q[Q_IN]
 
     def submit(self, inp: FollowerInput) -> None:
         if self._pending:
@@ -173,13 +176,18 @@ class ProcessRunner:
         q = self._q
         if self.lockstep and self._pending:
             t_end = time.monotonic() + self.timeout_s
-            while q[Q_OUT] != q[Q_IN] and time.monotonic() < t_end:
+            while q[Q_OUT] != q[Q_IN] and time.monotonic() < t_end and self._alive():
                 time.sleep(0)
         seq = q[Q_OUT]
         if seq == self._seen:
+            if self._pending and not self._alive():
+                self._pending = False
+                self.error = f"follower worker exited with status {self._proc.returncode}"
             return None
         self._seen = seq
         self._pending = seq != q[Q_IN]
+        if seq == self._stale:
+            return None
         d = self._d
         self.exec_s = d[D_OUT + 3]
         if d[D_OUT + 2] != 0.0:
@@ -192,6 +200,9 @@ class ProcessRunner:
 
     def status(self) -> object:
         return None
+
+    def _alive(self) -> bool:
+        return self._proc.poll() is None
 
     def close(self) -> None:
         if self._open:

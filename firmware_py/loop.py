@@ -17,6 +17,7 @@ rare and may allocate.
 from __future__ import annotations
 
 import math
+from time import perf_counter
 
 from firmware_py.config import OnboardParams
 from firmware_py.control.base import FollowerInput
@@ -58,6 +59,7 @@ class OnboardLoop:
         self.hal, self.p, self.path, self.runner, self.sink = hal, p, path, runner, sink
         self.clock, self.tick_s, self.auto_prop_rpm = hal.clock, tick, auto_prop_rpm
         self.monitor = FailsafeMonitor(p.failsafe)
+        self._reported_active = self.monitor.active
         self.modes = ModeManager()
         self.est = PoseEstimator(p.estimator)
         self.shaper = SetpointShaper(p.setpoint, tick)
@@ -80,6 +82,11 @@ class OnboardLoop:
         if every < 1 or abs(ratio - every) > 1e-6:
             raise ValueError(f"follower period {runner.period_s} s must be a whole multiple "
                              f"of the tick {tick} s")
+        timeout = p.failsafe.follower_timeout_s
+        if timeout <= 2.0 * runner.period_s:  # one late result must not trip the failsafe
+            raise ValueError(f"onboard.failsafe.follower_timeout_s = {timeout} s must exceed "
+                             f"twice the period of follower '{runner.name}' "
+                             f"({runner.period_s} s)")
         inline = isinstance(runner, InlineRunner)
         tasks = [Task("sense", self._sense, 1, 0, 150e-6),
                  Task("modes", self._modes, 1, 0, 60e-6),
@@ -148,9 +155,10 @@ class OnboardLoop:
                 steps += skipped
             self.lateness, self.steps, self.k = late, steps, k
             hist.add(late)
+            c0 = perf_counter()
             table.run_tick(k)
+            self.exec_s = perf_counter() - c0  # CPU time of the tick, in lock-step too
             end = clock.now()
-            self.exec_s = end - wake
             if end > t0 + (k + 1) * tick:
                 self.overruns += 1
             self.k = k + 1
@@ -181,18 +189,19 @@ class OnboardLoop:
             else:
                 self.bad_inputs += 1
         self.car_age = t - self._car_t
+        # a reading the driver flags invalid counts as a bad one (NaN) towards the fault
         lim = self.p.failsafe.encoder_range_rad
-        self.raw_rud_p = a = f.rudder_port_rad
+        self.raw_rud_p = a = f.rudder_port_rad if f.rudder_port_valid else _NAN
         if a == a and -lim <= a <= lim:
             self.rud_p = a
-        self.raw_rud_s = a = f.rudder_stbd_rad
+        self.raw_rud_s = a = f.rudder_stbd_rad if f.rudder_stbd_valid else _NAN
         if a == a and -lim <= a <= lim:
             self.rud_s = a
         nmax = self.p.failsafe.tach_max_rpm
-        self.raw_tach_p = a = f.prop_port_rpm
+        self.raw_tach_p = a = f.prop_port_rpm if f.prop_port_valid else _NAN
         if a == a and -nmax <= a <= nmax:
             self.tach_p = a
-        self.raw_tach_s = a = f.prop_stbd_rpm
+        self.raw_tach_s = a = f.prop_stbd_rpm if f.prop_stbd_valid else _NAN
         if a == a and -nmax <= a <= nmax:
             self.tach_s = a
         self._operator(f)
@@ -211,15 +220,18 @@ class OnboardLoop:
     def _modes(self) -> None:
         f, mon = self.frame, self.monitor
         t = f.t_s
-        prev_active, prev_mode = mon.active, self.mode
+        # diff against what the events have seen, not mon.active: trips raised later in the
+        # previous tick (controller, non-finite output) and re-arm clears are edges too
+        prev_active, prev_mode = self._reported_active, self.mode
         active = mon.update(t, self.fix_age, self.car_age, f.rf_link_ok, f.op_age_s,
-                            f.op_link_ok, self.raw_rud_p, self.raw_rud_s,
+                            f.op_link_ok and f.op_valid, self.raw_rud_p, self.raw_rud_s,
                             self.cmd.rudder_port_v, self.cmd.rudder_stbd_v, self.raw_tach_p,
                             self.raw_tach_s, self.lateness, self.missed_ticks)
         path_ok = self.path is not None and not self.path_finished
         mode = self.modes.update(t, self.switch, active, path_ok, self.path_finished)
         if self.modes.rearmed:
             mon.rearm()
+            active = mon.active
         self.mode = mode
         if mode != prev_mode and mode == _AUTO:
             self.runner.reset()
@@ -227,6 +239,7 @@ class OnboardLoop:
             self._follower_t = t
         if active != prev_active or mode != prev_mode or self.events.pending(self.modes):
             self.events.record(self, t, prev_active, active, prev_mode)
+        self._reported_active = active
         self.disabled = ((1 if active & ENC_PORT else 0) | (2 if active & ENC_STBD else 0)
                          | (4 if active & TACH_PORT else 0) | (8 if active & TACH_STBD else 0))
 

@@ -10,6 +10,7 @@ starts the child processes, then takes the real-time settings, then runs until S
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import math
 import signal
@@ -37,9 +38,10 @@ from firmware_py.loop import OnboardLoop
 from firmware_py.rt import RtReport, setup_realtime, undo_realtime
 from firmware_py.telemetry.record import SAMPLE_FIELDS, VERSION
 from firmware_py.telemetry.sink import TelemetrySink
-from hal.base import Hal
+from hal.base import Hal, HalError
 from hal.params import load_toml, param, to_mapping
 from hal.registry import open_hal
+from hal.types import ActuatorCmd
 
 __all__ = ["FOLLOWERS", "MpcFollowerRef", "Onboard", "build_follower", "build_path",
            "log_header", "main", "open_onboard"]
@@ -121,6 +123,10 @@ class Onboard:
     rt: RtReport | None = None
 
     def close(self) -> None:
+        """Motors to 0 V first (not only the drivers' watchdog), then the rest in order."""
+        # if the HAL is already gone, the drivers' own watchdog stops the motors
+        with contextlib.suppress(HalError, OSError, ValueError):
+            self.hal.write_actuators(ActuatorCmd(self.hal.clock.now()))
         if self.rt is not None:
             undo_realtime(self.rt)
             self.rt = None

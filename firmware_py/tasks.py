@@ -101,7 +101,8 @@ class LatenessHistogram:
             self.max_s = lateness_s
 
     def percentile_us(self, q: float) -> float:
-        """The ``q``-th percentile (0-100) in us, upper edge of its bin."""
+        """The ``q``-th percentile (0-100) in us: the upper edge of its bin, never above the
+        largest lateness seen (so p50 <= max also when every tick was on time)."""
         if self.count == 0:
             return 0.0
         target = q / 100.0 * self.count
@@ -109,8 +110,12 @@ class LatenessHistogram:
         for k, n in enumerate(self.bins):
             acc += n
             if acc >= target and n:
-                return float(min(k + 1, self.max_us))
-        return float(self.max_us)
+                return self._capped(float(min(k + 1, self.max_us)))
+        return self._capped(float(self.max_us))
+
+    def _capped(self, edge_us: float) -> float:
+        top = self.max_s * 1e6
+        return top if edge_us > top + 1e-6 else edge_us
 
     def summary(self) -> dict[str, float]:
         return {"p50_us": self.percentile_us(50.0), "p99_us": self.percentile_us(99.0),

@@ -62,7 +62,13 @@ def test_table_6_1_sinusoidal_disturbance_integral_error(heading):
     osc_dc = heading.run("dc-sin-np20").metrics["oscillation_deg"]
     osc_tv = heading.run("tv-sin-np20").metrics["oscillation_deg"]
     assert osc_dc < 0.3 and osc_tv == pytest.approx(0.9, abs=0.2)
-    assert heading.run("dc-sin-np20").metrics["yaw_rate_violation_max_radps"] < 1e-7
+    for n in (1, 2, 5, 20):
+        assert heading.run(f"dc-sin-np{n}").metrics["yaw_rate_violation_max_radps"] < 1e-7
+    # the seed says only standard MPC breaks the limit; with the sinusoidal disturbance TV-MPC
+    # does too, slightly (it predicts one step of w: here up to ~9e-5 rad/s, docs/mpc.md)
+    tv_violation = max(heading.run(f"tv-sin-np{n}").metrics["yaw_rate_violation_max_radps"]
+                       for n in (1, 2, 5, 20))
+    assert 1e-6 < tv_violation < 3e-4
 
 
 def test_standard_mpc_violates_the_yaw_rate_limit(heading):
@@ -95,3 +101,20 @@ def test_config_file_holds_the_fig_6_7_settings():
     p = load_dcmpc_params(Path(__file__).resolve().parents[1] / "config" / "mpc_dcmpc.toml")
     assert (p.scheme, p.ts_s, p.horizon, p.r_max_radps) == ("dc", 1.0, 40, 0.006)
     assert math.degrees(p.delta_max_rad) == pytest.approx(35.0)
+
+
+def test_disturbance_config_is_strict(tmp_path):
+    from hal.params import ConfigError
+    from tools.experiments.exp_dcmpc_common import DISTURBANCE_CONFIG, load_disturbance_cases
+
+    cases = load_disturbance_cases()
+    assert cases["const"].disturbance.bias_radps2 == pytest.approx(3.3e-4)
+    assert cases["sin"].e_bound_radps == pytest.approx(3e-4)  # Sec. 6.4.2: E = 0.0003
+    bad = tmp_path / "d.toml"
+    text = DISTURBANCE_CONFIG.read_text()
+    bad.write_text(text.replace("omega_radps = 0.1", "omega_radps = 0.1\nomega = 0.1"))
+    with pytest.raises(ConfigError, match=r"d\.toml: key 'sin\.disturbance\.omega' = 0\.1"):
+        load_disturbance_cases(bad)
+    bad.write_text(text.replace("amplitude_radps2 = 9e-4", "amplitude_radps2 = -1.0"))
+    with pytest.raises(ConfigError, match=r"amplitude_radps2' = -1\.0: out of range"):
+        load_disturbance_cases(bad)

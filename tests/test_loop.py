@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from firmware_py.config import load_onboard_params
-from firmware_py.control.base import FollowerOutput
+from firmware_py.control.base import FollowerInput, FollowerOutput
 from firmware_py.control.pi import PiLoop
 from firmware_py.estimator import PoseEstimator
 from firmware_py.failsafes import CONTROLLER, ENC_PORT, FIX_STALE
@@ -201,6 +201,9 @@ def test_controller_failure_holds_and_the_loop_goes_on(follower, detail):
     assert trans[0] == ("AUTO", 2.0) and trans[1][0] == "HOLD"
     assert fail_t <= trans[1][1] <= fail_t + 0.06  # the next follower step after the failure
     assert detail in ob.loop.monitor.detail[CONTROLLER]
+    # the trip is an event too (raised in the inner task, reported by the next modes task)
+    events = [(e.kind, e.action) for e in ob.loop.events.failsafes if e.kind == "controller"]
+    assert len(events) == 1 and "HOLD" in events[0][1]
     assert ob.loop.ticks == 5000
     ob.close()
     assert fm.FOLLOWERS  # the registry is still intact
@@ -332,3 +335,61 @@ def test_realtime_setup_warns_instead_of_failing(monkeypatch):
     assert "SCHED_FIFO priority 80 not permitted" in text and "mlockall failed" in text
     assert "cannot pin to CPU 1" in text
     rt.undo_realtime(report)
+
+
+def test_follower_timeout_must_exceed_two_follower_periods():
+    from firmware_py.follower_runner import InlineRunner
+
+    class Slow(RaisingFollower):
+        period_s = 0.3  # > timeout / 2 = 0.25 s
+
+    with pytest.raises(ValueError, match=r"follower_timeout_s = 0\.5 s must exceed twice"):
+        ob = open_onboard(hal_options={"world": WORLD})
+        try:
+            from firmware_py.loop import OnboardLoop
+            OnboardLoop(ob.hal, ob.loop.p, ob.loop.path, InlineRunner(Slow()), ob.sink, 1000.0)
+        finally:
+            ob.close()
+
+
+def test_close_sets_every_motor_to_zero_volts():
+    ob = open_onboard(hal_options={"world": WORLD})
+    ob.loop.run_ticks(4000)  # AUTO from 2 s: propellers driven
+    assert max(ob.loop.cmd.prop_port_v, ob.loop.cmd.prop_stbd_v) > 1.0
+    ob.close()
+    assert list(ob.hal._volts) == [0.0, 0.0, 0.0, 0.0]  # not only the drivers' watchdog
+
+
+class DyingFollower(RaisingFollower):
+    """Kills its worker process on the first step (module level: picklable)."""
+
+    def step(self, inp):
+        import os
+
+        os._exit(3)
+
+
+def test_a_dead_worker_is_reported_at_once_not_waited_for_every_tick():
+    import time
+
+    from firmware_py.follower_runner import ProcessRunner
+
+    runner = ProcessRunner(DyingFollower(), lockstep=True, timeout_s=5.0)
+    try:
+        runner.submit(FollowerInput(0.0, 0.0, 0.0, 1.0, 0.0))
+        t0 = time.monotonic()
+        assert runner.poll() is None
+        assert "exited with status 3" in runner.error
+        assert time.monotonic() - t0 < 2.0  # not the 5 s lock-step timeout
+        for _ in range(100):  # and later ticks do not wait either
+            assert runner.poll() is None
+        assert time.monotonic() - t0 < 2.0
+    finally:
+        runner.close()
+
+
+def test_pi_limits_must_sit_inside_the_sanitiser():
+    from hal.params import ConfigError, replace_checked, to_mapping
+
+    with pytest.raises(ConfigError, match=r"rudder\.v_max \(12\.0 V\) lies outside"):
+        replace_checked(P, output={**to_mapping(P.output), "rudder_v_max": 10.0})

@@ -123,3 +123,13 @@ def test_two_input_models_do_not_hold_the_roll_bound(two_input):
     for variant in ("two-input", "two-input-printed"):
         m = two_input.run(f"{variant}-roll5").metrics
         assert m["roll_max_deg"] > 5.2 and m["infeasible_steps"] > 0, (variant, m)
+
+
+@pytest.mark.xfail(strict=True, reason="Tables 4.3-4.5 not reproduced: with u fixed in the "
+                   "linear models (4.12) the two-input MPC cannot see that speed raises roll "
+                   "(docs/mpc.md); XPASS would mean the seed's finding now holds")
+def test_seed_claim_two_input_lowers_roll_without_slower_convergence(two_input):
+    m = two_input.run("two-input-no-limit").metrics  # the consistent (4.15) pairing
+    assert m["roll_max_deg_change_pct"] < -5.0       # Table 4.3: -15.17 %
+    assert m["roll_rms_deg_change_pct"] < -5.0       # Table 4.3: -9.72 %
+    assert m["t_con_s_change_pct"] < 5.0             # Table 4.3: -8.51 %

@@ -195,3 +195,30 @@ def test_fdbs_takes_over_a_failed_mpc_and_the_ship_still_converges():
     assert st.solved == 20 and st.fallback_shifted == 3 and st.source == "fdbs"
     assert st.fallback_fdbs == st.steps - 23
     assert abs(run.e[-1]) < 10.0  # FDBS brings it onto the path (t_con threshold)
+
+
+class RaisingBackend:
+    """A solver that throws (e.g. a failed vector update in generated code)."""
+
+    def solve(self, q, lo, hi, z0, y0):
+        raise RuntimeError("update_data_vec failed")
+
+
+class RaisingFollower(ConstantRudder):
+    def step(self, inp):
+        raise ZeroDivisionError("fallback broke too")
+
+
+def test_a_raising_solver_goes_down_the_fallback_chain_not_up_the_stack():
+    fdbs = ConstantRudder(math.radians(3.0))
+    f = _follower(fdbs, shifted_plan_max_steps=0)
+    f.backends["m1"] = RaisingBackend()
+    out = f.step(_inp(0.0))
+    st = f.status()
+    assert st.source == "fdbs" and st.fallback_fdbs == 1 and st.fallback_level == 3
+    assert st.solver_status.startswith("error: RuntimeError")
+    assert out.delta_c_rad == pytest.approx(math.radians(3.0))
+    g = _follower(RaisingFollower(0.0), shifted_plan_max_steps=0)
+    g.backends["m1"] = RaisingBackend()
+    assert g.step(_inp(0.0)).delta_c_rad == 0.0  # fallback raises too: rudder centred
+    assert g.status().source == "centred" and g.status().fallback_level == 4

@@ -21,7 +21,12 @@ from firmware_py.guidance.straight import StraightLine
 from hal.params import replace_checked
 from sim_bridge.s175.params import S175Params
 from tools.closed_loop import run_s175, s175_start_state
-from tools.experiments.exp_dcmpc_common import Disturbance, heading_metrics, simulate_nomoto
+from tools.experiments.exp_dcmpc_common import (
+    Disturbance,
+    heading_metrics,
+    load_disturbance_cases,
+    simulate_nomoto,
+)
 from tools.experiments.exp_mpc_common import N7, Recorder
 from tools.experiments.registry import ExperimentResult, RunRecord, experiment
 
@@ -29,10 +34,9 @@ __all__ = ["DISTURBANCES", "SEED_TABLE_61", "dcmpc_heading", "dcmpc_waves"]
 
 PSI_D_DEG = 30.0
 HORIZONS = (1, 2, 5, 20)
-DISTURBANCES = {  # name: (disturbance, E, duration)
-    "const": (Disturbance(bias_radps2=3.3e-4), 0.0, 1000.0),
-    "sin": (Disturbance(amplitude_radps2=9e-4, omega_radps=0.1), 3e-4, 300.0),
-}
+# name: (disturbance, E, duration), from config/dcmpc_disturbances.toml
+DISTURBANCES = {name: (case.disturbance, case.e_bound_radps, case.duration_s)
+                for name, case in load_disturbance_cases().items()}
 SEED_TABLE_61 = {  # N_p: (DC-MPC, TV-MPC)
     "steady_error_deg_const": {1: (0.0, 19.07), 2: (0.0, 5.16), 5: (0.0, 1.51), 20: (0.0, 1.38)},
     "int_abs_err_deg_s_sin": {1: (1650.2, 2163.7), 2: (1550.4, 1915.4), 5: (1499.7, 1603.5),

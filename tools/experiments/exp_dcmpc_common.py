@@ -2,34 +2,56 @@
 
 Plant (6.31)-(6.32) with a yaw-acceleration disturbance d(t) (rad/s^2) on r_dot, integrated
 exactly by a fine ZOH (h = 0.01 s, d at the midpoint); the controller runs every T_s on the
-sampled (r, psi - psi_d). The seed gives no disturbance magnitudes; ours are parameters here
-(``Disturbance``) and chosen in docs/mpc.md.
+sampled (r, psi - psi_d). The seed gives no disturbance magnitudes; ours are declared
+parameters (``Disturbance``, ``DisturbanceCase``) with values in config/dcmpc_disturbances.toml,
+chosen in docs/mpc.md.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from scipy.linalg import expm
 
 from firmware_py.control.base import FollowerInput, PathFollower
 from firmware_py.control.mpc.dcmpc import DcMpcParams
+from hal.params import from_mapping, param, read_toml
 
-__all__ = ["Disturbance", "NomotoRun", "heading_metrics", "simulate_nomoto"]
+__all__ = ["DISTURBANCE_CONFIG", "Disturbance", "DisturbanceCase", "NomotoRun",
+           "heading_metrics", "load_disturbance_cases", "simulate_nomoto"]
+
+DISTURBANCE_CONFIG = Path(__file__).resolve().parents[2] / "config" / "dcmpc_disturbances.toml"
 
 
 @dataclass(frozen=True, slots=True)
 class Disturbance:
     """d(t) = bias + amplitude sin(omega t), rad/s^2 on r_dot."""
 
-    bias_radps2: float = 0.0
-    amplitude_radps2: float = 0.0
-    omega_radps: float = 0.0
+    bias_radps2: float = param(0.0, "rad/s^2", (-0.1, 0.1), "constant part of d(t)")
+    amplitude_radps2: float = param(0.0, "rad/s^2", (0.0, 0.1), "amplitude of the sinusoid")
+    omega_radps: float = param(0.0, "rad/s", (0.0, 10.0), "frequency of the sinusoid")
 
     def __call__(self, t: float) -> float:
         return self.bias_radps2 + self.amplitude_radps2 * math.sin(self.omega_radps * t)
+
+
+@dataclass(frozen=True, slots=True)
+class DisturbanceCase:
+    """One disturbance of the Table 6.1 study: d(t), the bound E of (6.10), the run length."""
+
+    disturbance: Disturbance = field(default_factory=Disturbance)
+    e_bound_radps: float = param(0.0, "rad/s", (0.0, 0.1), "E = max(C eps) in (6.10)")
+    duration_s: float = param(300.0, "s", (1.0, 1e5), "simulated time")
+
+
+def load_disturbance_cases(path: str | Path = DISTURBANCE_CONFIG) -> dict[str, DisturbanceCase]:
+    """Every table of the file is one case (``const``, ``sin``), strictly checked."""
+    data = read_toml(path)
+    return {name: from_mapping(DisturbanceCase, table, str(path), name + ".")
+            for name, table in data.items()}
 
 
 @dataclass(frozen=True)

@@ -185,8 +185,7 @@ class MpcPathFollower:
         qp, backend = self.qps[model], self.backends[model]
         q, lo, hi = qp.vectors(theta)
         z0, y0 = self._warm(qp, theta)
-        sol = backend.solve(q, lo, hi, z0, y0)
-        self._note_solve(sol)
+        sol = self._safe_solve(backend, q, lo, hi, z0, y0)
         source = "mpc"
         if not sol.ok:
             self._counts["infeasible"] += 1
@@ -211,14 +210,25 @@ class MpcPathFollower:
         for k in sorted({min(k, N) for k in self.params.relax_first_steps}):
             lo_k, hi_k = lo.copy(), hi.copy()
             lo_k[rows[:k].ravel()], hi_k[rows[:k].ravel()] = -INF, INF
-            sol = backend.solve(q, lo_k, hi_k, z0, None)
-            self._note_solve(sol)
+            sol = self._safe_solve(backend, q, lo_k, hi_k, z0, None)
             if sol.ok:
                 self._counts["relaxed"] += 1
                 self._relaxed_steps = k
                 return sol, "mpc-relaxed"
         assert sol is not None
         return sol, "mpc-relaxed"
+
+    def _safe_solve(self, backend: QpBackend, q: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                    z0: np.ndarray | None, y0: np.ndarray | None) -> QpSolution:
+        """A solve that cannot raise: a solver error is a failed solve (-> the fallback chain)."""
+        try:
+            sol = backend.solve(q, lo, hi, z0, y0)
+        except Exception as exc:  # a solver must never take the follower down
+            empty = np.zeros(0)
+            sol = QpSolution(False, f"error: {type(exc).__name__}: {exc}"[:120], empty, None,
+                             0, 0.0)
+        self._note_solve(sol)
+        return sol
 
     def _note_solve(self, sol: QpSolution) -> None:
         self._counts["iter_max"] = max(self._counts["iter_max"], sol.iterations)
@@ -235,9 +245,13 @@ class MpcPathFollower:
             if not self._in_fdbs:
                 self.fallback.reset()
                 self._in_fdbs = True
-            out = self.fallback.step(inp)
-            c["fdbs"] += 1
-            return np.array([out.delta_c_rad, p.n_ref_rpm][:p.n_inputs]), "fdbs"
+            try:
+                out = self.fallback.step(inp)
+            except Exception:  # a failing fallback: the last stage needs no computation
+                out = None
+            if out is not None:
+                c["fdbs"] += 1
+                return np.array([out.delta_c_rad, p.n_ref_rpm][:p.n_inputs]), "fdbs"
         c["centred"] += 1
         return np.array([0.0, p.n_ref_rpm][:p.n_inputs]), "centred"
 
