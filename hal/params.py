@@ -30,6 +30,7 @@ from typing import Any, TypeVar
 __all__ = [
     "ConfigError",
     "ParamSpec",
+    "check_ranges",
     "from_mapping",
     "load_toml",
     "param",
@@ -162,6 +163,41 @@ def _check_range(source: str, key: str, value: float, spec: ParamSpec) -> None:
         unit = spec.units if spec.edge is None else spec.edge
         raise ConfigError(source, key, round(shown, 12),
                           f"out of range [{shown_lo:g}, {shown_hi:g}] {unit}")
+
+
+def _numbers(value: Any) -> tuple[float, ...] | None:
+    """The numeric value(s) of a field, or None for non-numeric fields (bool, str, ...)."""
+    items = value if isinstance(value, tuple) else (value,)
+    if not items or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in items):
+        return None
+    return tuple(float(v) for v in items)
+
+
+def check_ranges(obj: Any) -> None:
+    """Check every declared numeric field of ``obj`` against its ParamSpec range.
+
+    For direct construction (``Params(...)`` skips the loader's checks); call it from
+    ``__post_init__``. Raises ValueError naming the class, field, value and range, in the
+    field's edge unit (degrees for ``edge="deg"``). Non-finite values are out of range.
+    """
+    for f in dataclasses.fields(obj):
+        spec = f.metadata.get("spec")
+        if spec is None or spec.range is None:
+            continue
+        values = _numbers(getattr(obj, f.name))
+        if values is None:
+            continue
+        lo, hi = spec.range
+        for v in values:
+            if math.isfinite(v) and lo <= v <= hi:
+                continue
+            unit, shown = spec.units, (v, lo, hi)
+            if spec.edge == "deg":
+                unit, shown = spec.edge, tuple(math.degrees(x) for x in shown)
+            key = _edge_key(f.name, spec)
+            alias = "" if key == f.name else f" (config key '{key}')"
+            raise ValueError(f"{type(obj).__name__}: field '{f.name}' = {shown[0]:g} {unit}"
+                             f"{alias}: out of range [{shown[1]:g}, {shown[2]:g}] {unit}")
 
 
 def from_mapping(cls: type[T], data: Mapping[str, Any], source: str = "<mapping>",

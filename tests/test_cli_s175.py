@@ -6,6 +6,7 @@ import sys
 
 import pytest
 
+from tools.cli import cmd_maneuver
 from tools.cli.main import main
 
 
@@ -40,6 +41,34 @@ def test_maneuver_zigzag_json(capsys):
     out = _json(capsys, ["maneuver", "zigzag", "--rudder-deg", "10", "--heading-deg", "10",
                          "--duration", "300", "--json"])
     assert len(out["overshoot_deg"]) >= 2 and len(out["switch_times_s"]) >= 2
+
+
+@pytest.mark.parametrize(("argv", "limit"), [
+    (["maneuver", "turn", "--rudder-deg", "40"], 35),
+    (["maneuver", "zigzag", "--rudder-deg", "-25", "--delta-max-deg", "20"], 20),
+])
+def test_maneuver_rejects_rudder_beyond_delta_max(capsys, argv, limit):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert f"exceeds delta_max {limit} deg" in err and "--rudder-deg" in err
+
+
+def test_maneuver_turn_text_warns_when_not_steady(capsys):
+    # 300 s at 20 deg: heading turned 171 deg, r varies 2.1 % over the last 100 s
+    assert main(["maneuver", "turn", "--rudder-deg", "20", "--duration", "300",
+                 "--dt", "0.2"]) == 0
+    assert "WARNING: not steady" in capsys.readouterr().out
+    out = _json(capsys, ["maneuver", "turn", "--rudder-deg", "20", "--duration", "300",
+                         "--dt", "0.2", "--json"])
+    assert out["steady"] is False
+
+
+def test_zigzag_plot_title_is_rudder_over_heading(capsys, monkeypatch, tmp_path):
+    figures = []
+    monkeypatch.setattr(cmd_maneuver, "save_figure", lambda fig, path: figures.append(fig))
+    assert main(["maneuver", "zigzag", "--rudder-deg", "20", "--heading-deg", "10",
+                 "--duration", "120", "--plot", str(tmp_path / "z.png")]) == 0
+    assert figures[0].axes[0].get_title() == "zigzag 20/10"
 
 
 @pytest.mark.parametrize("argv", [

@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from tools.experiments.exp_fdbs_boat import BOAT_CASES, model_boat
@@ -15,6 +16,7 @@ from tools.experiments.exp_fdbs_calm import (
     fdbs_initial,
     fdbs_noise,
 )
+from tools.metrics import rudder_reversals
 
 METRIC_KEYS = {"t_con_s", "e_overshoot_m", "rudder_max_deg", "rudder_rms_deg",
                "rudder_rate_rms_degps", "roll_max_deg", "roll_rms_deg", "e_final_m",
@@ -54,14 +56,39 @@ def test_initial_conditions_all_converge():
     assert t == sorted(t)  # larger initial errors take longer (Fig. 3.2)
 
 
-def test_delay_leaves_convergence_intact():
-    res = fdbs_delay()
+@pytest.fixture(scope="module")
+def delay():
+    return fdbs_delay()
+
+
+def test_delay_leaves_convergence_intact(delay):
+    res = delay
     base = res.run("delay 0 s").metrics
     for name in ("delay 1 s", "delay 5 s"):
         m = res.run(name).metrics
         assert m["converged"]
         assert m["t_con_s"] == pytest.approx(base["t_con_s"], rel=0.10)  # Fig. 3.3
         assert m["rudder_rate_rms_degps"] >= base["rudder_rate_rms_degps"]
+
+
+def test_delay_makes_the_rudder_reverse_more_often(delay):
+    # Fig. 3.3's "oscillations in the rudder": the rudder-rate RMS cannot show them (0.236 /
+    # 0.237 / 0.240 deg/s for 0 / 1 / 5 s); sign reversals of the rudder rate above 0.01 deg/s
+    # can: 2 (one counter-rudder) / 6 / 14 here, the 5 s ones 0.1-0.4 deg peak to peak
+    res = delay
+    rev = [res.run(f"delay {d} s").metrics["rudder_reversals"] for d in (0, 1, 5)]
+    assert rev[0] == 2
+    assert rev[1] >= rev[0] + 2 and rev[2] >= 10 and rev[2] >= 2 * rev[1]
+    rms = [res.run(f"delay {d} s").metrics["rudder_rate_rms_degps"] for d in (0, 1, 5)]
+    assert max(rms) < 1.05 * min(rms)  # the RMS moves by under 5 %
+    assert "deviations" in res.notes
+
+
+def test_rudder_reversals_ignore_the_deadband():
+    t = np.linspace(0.0, 60.0, 601)
+    wiggle = np.radians(0.5) * np.sin(2 * np.pi * t / 10.0)  # 6 periods: extrema 2.5, 7.5 .. 57.5 s
+    assert rudder_reversals(t, wiggle, np.radians(0.01)) == 12
+    assert rudder_reversals(t, 1e-3 * wiggle, np.radians(0.01)) == 0  # creeping only
 
 
 def test_noise_leaves_convergence_intact_but_shakes_the_rudder():
@@ -91,6 +118,13 @@ def test_compare_fdbs_beats_lqr():
         # gains it overshoots no more than FDBS here (sin(x) < x weakens FDBS's heading term)
         assert lin["e_overshoot_m"] <= fd["e_overshoot_m"] + 1e-6
         assert lin["t_con_s"] == pytest.approx(fd["t_con_s"], rel=0.10)
+    # the JSON says so plainly, with these numbers (the "seed" note is only the seed's claim)
+    dev = res.notes["deviations"]
+    assert res.notes["seed"].startswith("claimed by the seed")
+    assert any("from (100 m, -5 deg) LQR converges faster than FDBS (76.6 s vs 96.9 s"
+               in d for d in dev)
+    assert sum("linearised FDBS overshoots no more than FDBS" in d for d in dev) == 3
+    assert any("(18.88 m vs 28.30 m" in d for d in dev)
 
 
 def test_model_boat_converges_from_every_offset_within_30_deg():

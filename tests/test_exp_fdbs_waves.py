@@ -9,6 +9,7 @@ import sys
 import pytest
 
 from firmware_py.control.laws import FdbsGainParams
+from tools.cli.main import main as cli_main
 from tools.experiments.exp_fdbs_waves import (
     SEED_OFFSET,
     WAVE_BETA_RAD,
@@ -45,9 +46,15 @@ def test_gain_scheduling_reduces_offset_and_oscillation_without_slowing(waves):
     assert abs(sched["e_mean_steady_m"]) < abs(set1["e_mean_steady_m"]) - 1.0
     assert sched["rudder_std_steady_deg"] < 0.3 * set1["rudder_std_steady_deg"]
     assert sched["rudder_rate_rms_steady_degps"] < 0.1 * set1["rudder_rate_rms_steady_degps"]
-    # the seed's pure switch chatters at the 20 m boundary; a 5 m band removes it
+    # the seed's pure switch chatters at the 20 m boundary (|e| < 20 m for good only after
+    # 192.7 s vs 119.2 s for gain set 1); a 5 m band removes it: 119.2 s, no later than set 1
     hyst = waves.run("gain scheduled 5 m hysteresis, waves").metrics
     assert hyst["t_within_20m_s"] < 0.7 * sched["t_within_20m_s"]
+    assert hyst["t_within_20m_s"] <= 1.1 * set1["t_within_20m_s"]
+    assert sched["t_within_20m_s"] > 1.4 * set1["t_within_20m_s"]
+    assert abs(hyst["e_mean_steady_m"]) < abs(set1["e_mean_steady_m"]) - 1.0
+    note = waves.notes["deviations"]
+    assert "after 192.7 s vs 119.2 s for gain set 1" in note and "hysteresis') 119.2 s" in note
 
 
 def test_analysis_matches_the_simulation_within_20_percent(waves):
@@ -85,6 +92,17 @@ def test_cli_steady_state_json_with_simulation():
     assert p["e0_m"] > 0  # beta = 90 deg pushes to starboard (the seed's case mirrored)
     assert all(v < 0.20 for v in p["relative_error_vs_simulated"].values())
     assert p["seed"]["e0_m"] == -16.67
+
+
+def test_cli_text_names_the_seeds_heading(capsys):
+    # text output at beta = 90 deg prints the seed's row (-16.67 m, 4.6 deg, -0.64 m/s) beside
+    # mirrored results (+12.07 m): it must say the seed's case is beta = 270 deg here
+    assert cli_main(["analyze", "steady-state", "--gains", "0.0033,0.1,0.1,1e11",
+                     "--heading-deg", "90", "--duration", "0"]) == 0
+    out = capsys.readouterr().out
+    assert "-16.67" in out and "12.07" in out
+    assert "the seed's beam sea drifts to port: beta = 270 deg here" in out
+    assert "beta = 90 deg: compare magnitudes, not signs" in out
 
 
 @pytest.mark.parametrize("args, match", [

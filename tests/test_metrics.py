@@ -33,3 +33,19 @@ def test_roll_rms_is_4_21_and_non_convergence_is_none():
     assert m["t_con_s"] is None and not m["converged"]
     assert math.isnan(convergence_time(t, np.full_like(t, 50.0), 10.0))
     assert convergence_time(t, np.zeros_like(t), 10.0) == 0.0
+
+
+def test_non_finite_e_counts_as_above_the_threshold():
+    t = np.linspace(0.0, 100.0, 101)
+    e = 100.0 * np.exp(-t / 10.0)  # below 10 m from t = 24 s
+    assert convergence_time(t, e, 10.0) == pytest.approx(24.0)
+    blown = e.copy()
+    blown[-1] = math.nan  # the run ends in NaN: not converged
+    assert math.isnan(convergence_time(t, blown, 10.0))
+    m = path_metrics(t, blown, np.zeros_like(t))
+    assert m["t_con_s"] is None and m["converged"] is False
+    gap = e.copy()
+    gap[60] = math.inf  # a non-finite sample mid-run: converged only after it (t = 61 s)
+    assert convergence_time(t, gap, 10.0) == pytest.approx(61.0)
+    gap[60] = math.nan
+    assert path_metrics(t, gap, np.zeros_like(t))["t_con_s"] == pytest.approx(61.0)

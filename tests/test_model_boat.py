@@ -110,6 +110,13 @@ def test_design_model_at_one_metre_per_second():
     poles = np.sort(np.linalg.eigvals(A).real)
     assert poles == pytest.approx([-8.854, -0.685], abs=2e-3)
     assert 0.35 * dm.u_mps < 0.5  # seed gains c2 > c1 u hold at the tank speed
+    # a11 > 0 (sway alone unstable: L/B = 4.2 may be outside Clarke et al.'s fitted ships)
+    # while the coupled system is stable; the config and docs state these very numbers
+    assert dm.a11 == pytest.approx(1.2232, abs=1e-3)
+    for path in (DEFAULT_CONFIG, DEFAULT_CONFIG.parents[1] / "docs" / "model_boat.md"):
+        text = " ".join(path.read_text().replace("#", " ").split())
+        assert "L/B = 4.2" in text and f"+{dm.a11:.2f} 1/s" in text, path
+        assert f"{poles[0]:.2f} and {poles[1]:.2f} 1/s" in text, path
 
 
 def test_linear_design_model_predicts_small_rudder_response():

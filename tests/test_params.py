@@ -5,7 +5,16 @@ from dataclasses import dataclass
 
 import pytest
 
-from hal.params import ConfigError, from_mapping, load_toml, param, replace_checked, to_mapping
+from hal.params import (
+    ConfigError,
+    check_ranges,
+    from_mapping,
+    load_toml,
+    param,
+    replace_checked,
+    to_mapping,
+)
+from sim_bridge.model_boat.params import HullParams, RudderParams
 from sim_bridge.s175.params import DEFAULT_CONFIG, S175Params, load_s175_params
 
 
@@ -78,3 +87,47 @@ def test_replace_checked_validates():
     assert p.delta_max_rad == pytest.approx(math.radians(20.0))
     with pytest.raises(ConfigError, match="unknown"):
         replace_checked(S175Params(), delta_max=20.0)
+
+
+@dataclass(frozen=True, slots=True)
+class Checked:
+    angle_rad: float = param(0.1, "rad", (0.0, 1.0), "an angle", edge="deg")
+    gain: float = param(1.0, "-", (0.5, 10.0), "a gain")
+    pair: tuple[float, ...] = param((1.0, 2.0), "m", (0.0, 5.0), "two lengths")
+    flag: bool = param(True, "-", None, "a switch")
+    mode: str = param("a", "-", None, "a mode")
+
+    def __post_init__(self) -> None:
+        check_ranges(self)
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"gain": 0.0}, r"Checked: field 'gain' = 0 -: out of range \[0\.5, 10\] -"),
+    ({"gain": math.nan}, r"field 'gain' = nan"),
+    ({"angle_rad": 2.0}, r"field 'angle_rad' = 114\.592 deg \(config key 'angle_deg'\): "
+                         r"out of range \[0, 57\.2958\] deg"),
+    ({"pair": (1.0, 6.0)}, r"field 'pair' = 6 m: out of range \[0, 5\] m"),
+])
+def test_check_ranges_on_direct_construction(kwargs, message):
+    assert Checked().gain == 1.0 and Checked(gain=10.0).gain == 10.0  # bounds are inclusive
+    with pytest.raises(ValueError, match=message):
+        Checked(**kwargs)
+
+
+def test_s175_params_checked_when_built_directly():
+    # t_delta_s = 0 used to reach the model as a bare ZeroDivisionError (1 / T_delta)
+    with pytest.raises(ValueError, match=r"S175Params: field 't_delta_s' = 0 s: out of range "
+                                         r"\[0\.01, 20\] s"):
+        S175Params(t_delta_s=0.0)
+    with pytest.raises(ValueError, match=r"'delta_max_rad' = 60 deg \(config key "
+                                         r"'delta_max_deg'\): out of range \[0, 45\] deg"):
+        S175Params(delta_max_rad=math.radians(60.0))
+    with pytest.raises(ValueError, match=r"speed_max_mps = 1\.5 m/s must exceed speed_min_mps"):
+        S175Params(speed_min_mps=2.0, speed_max_mps=1.5)
+
+
+def test_model_boat_params_checked_when_built_directly():
+    with pytest.raises(ValueError, match=r"HullParams: field 'length_m' = 0 m: out of range"):
+        HullParams(length_m=0.0)
+    with pytest.raises(ValueError, match=r"RudderParams: field 'delta_domain_rad' = 5 deg"):
+        RudderParams(delta_domain_rad=math.radians(5.0))

@@ -5,6 +5,7 @@ import math
 
 import pytest
 
+from sim_bridge.s175.model import ModelDomainError
 from sim_bridge.s175.params import S175Params
 from tools.maneuvers import turning_circle, zigzag
 
@@ -55,3 +56,29 @@ def test_zigzag_10_10():
     assert len(z.switch_times_s) >= 3 and len(z.overshoot_deg) >= 2
     assert 2.0 < z.overshoot_deg[0] < 6.0 and 2.0 < z.overshoot_deg[1] < 7.0
     assert z.switch_times_s[0] == pytest.approx(39.2, abs=0.5)
+
+
+def test_turn_reports_whether_it_is_steady(turns):
+    # 1200 s: every rudder angle has turned > 360 deg (5 deg: 391 deg) with r constant to < 0.1 %
+    assert all(turns[d].steady for d in turns)
+    assert turns[20].metrics()["steady"] is True
+    # 600 s at 20 deg: r varies 0.1 % but the heading turned only 338 deg -> not steady
+    t600 = turning_circle(P, u0_mps=7.0, n_rpm=N7, rudder_rad=math.radians(20),
+                          duration_s=600.0, dt=0.2)
+    assert math.degrees(t600.trajectory.x[-1, 5]) == pytest.approx(337.7, abs=1.0)
+    assert t600.steady is False
+    # 300 s: r still varies 2.1 % over the last 100 s (heading 171 deg) -> not steady
+    t300 = turning_circle(P, u0_mps=7.0, n_rpm=N7, rudder_rad=math.radians(20),
+                          duration_s=300.0, dt=0.2)
+    r = t300.trajectory.x[t300.trajectory.t >= 200.0, 2]
+    assert (r.max() - r.min()) / abs(r.mean()) == pytest.approx(0.0215, abs=0.001)
+    assert t300.steady is False
+
+
+@pytest.mark.parametrize("deg", [36.0, -40.0])
+def test_rudder_beyond_delta_max_is_rejected(deg):
+    with pytest.raises(ModelDomainError, match=r"exceeds delta_max 35 deg"):
+        turning_circle(P, u0_mps=7.0, n_rpm=N7, rudder_rad=math.radians(deg), duration_s=10.0)
+    with pytest.raises(ModelDomainError, match=r"exceeds delta_max 35 deg"):
+        zigzag(P, u0_mps=7.0, n_rpm=N7, rudder_rad=math.radians(deg),
+               heading_rad=math.radians(10), duration_s=10.0)

@@ -40,6 +40,35 @@ def test_bad_commands_raise(cmd):
         f(0.0, initial_state(7.0, N7), cmd, P)
 
 
+@pytest.mark.parametrize(("i", "value", "message"), [
+    # roll and rudder are separate messages, each stating its limit
+    (7, math.radians(50.0), r"roll 50\.00 deg exceeds the model's limit phi_limit = 45 deg"),
+    (8, math.radians(40.0), r"rudder angle 40\.00 deg exceeds the steering gear's "
+                            r"delta_max = 35 deg"),
+    # upper bounds: U above speed_max_mps = 15 m/s, |r'| = |r| L / U above 1.5
+    (0, 15.5, r"0\.5 <= U <= 15 m/s"),
+    (2, 0.061, r"\|r'\| = \|r\| L / U = 1\.52 exceeds the model's limit "
+               r"yaw_rate_nondim_max = 1\.5"),
+])
+def test_domain_limits_name_the_limit(i, value, message):
+    x = initial_state(7.0, N7)
+    x[i] = value
+    with pytest.raises(ModelDomainError, match=message):
+        f(0.0, x, (0.0, N7), P)
+
+
+def test_domain_upper_bounds_are_parameters():
+    x = initial_state(7.0, N7)
+    x[2] = 0.055  # r' = 0.055 * 175 / 7 = 1.375: inside the default limit
+    assert np.isfinite(f(0.0, x, (0.0, N7), P)).all()
+    with pytest.raises(ModelDomainError, match=r"yaw_rate_nondim_max = 1\.2"):
+        f(0.0, x, (0.0, N7), S175Params(yaw_rate_nondim_max=1.2))
+    fast = initial_state(14.9, 140.0)
+    assert np.isfinite(f(0.0, fast, (0.0, 140.0), P)).all()
+    with pytest.raises(ModelDomainError, match=r"U <= 12 m/s"):
+        f(0.0, fast, (0.0, 140.0), S175Params(speed_max_mps=12.0))
+
+
 def test_bad_loads_and_shapes_raise():
     with pytest.raises(ModelDomainError):
         f(0.0, initial_state(7.0, N7), (0.0, N7), P, (0.0, math.nan, 0.0, 0.0))

@@ -7,6 +7,8 @@ import pytest
 
 from sim_bridge.waves import DriftParams, SeaStateParams, mean_drift_loads
 from sim_bridge.waves.drift import DriftModel, surge_polynomial
+from sim_bridge.waves.rao import RAO_PATH
+from sim_bridge.waves.spectrum import make_spectrum
 
 RHO, G, L = 1025.0, 9.81, 175.0
 
@@ -27,8 +29,9 @@ def test_surge_polynomial_is_table_2_2():
              - 577.089 + 5.582 + 77.390 + 91.061 - 3.558 - 12.646 + 0.606)
     assert surge_polynomial(1.0, 1.0) == pytest.approx(total, rel=1e-12)
     model = DriftModel(SeaStateParams(), DriftParams())
-    for u, b in ((0.0, 0.3), (7.0, 2.0), (10.0, math.pi)):
-        assert model.loads(u, b)[0] == pytest.approx(-1000.0 * surge_polynomial(u, b))
+    for u, b in ((0.0, 0.3), (7.0, 2.0), (10.0, math.pi), (5.0, -2.5)):  # beta_p = pi - |beta|
+        assert model.loads(u, b)[0] == pytest.approx(
+            -1000.0 * surge_polynomial(u, math.pi - abs(b)))
 
 
 def test_surge_drift_is_a_resistance_folded_over_both_sides():
@@ -45,9 +48,44 @@ def test_surge_drift_is_a_resistance_folded_over_both_sides():
     for b in (0.0, math.pi):
         assert model.loads(10.0, b + 1e-9)[0] == pytest.approx(model.loads(10.0, b - 1e-9)[0])
     assert model.loads(12.0, 1.0) == model.loads(10.28889, 1.0)
-    # sea state 5, 10 m/s: 206.3 kN near beam seas, 76.1 kN in head seas (Table 2.2)
+    # sea state 5, 10 m/s (Table 2.2): 206.3 kN in beam seas (either heading convention),
+    # 161.8 kN in head seas (beta = pi here, beta_p = 0 in the fit), 76.1 kN following
     assert model.loads(10.0, math.pi / 2)[0] == pytest.approx(-206.306e3, rel=1e-5)
-    assert model.loads(10.0, math.pi)[0] == pytest.approx(-76.07e3, rel=1e-3)
+    assert model.loads(10.0, 1.5 * math.pi)[0] == pytest.approx(-206.306e3, rel=1e-5)
+    assert model.loads(10.0, math.pi)[0] == pytest.approx(-161.788e3, rel=1e-5)
+    assert model.loads(10.0, 0.0)[0] == pytest.approx(-76.07e3, rel=1e-3)
+
+
+def _shipx_head_sea_resistance_n() -> np.ndarray:
+    """Head-sea added resistance -2 int S(w) D_1(w, 180 deg, U) dw [N] on the RAO speed grid."""
+    with np.load(RAO_PATH) as data:
+        assert data["heading_deg"][18] == 180.0
+        w, d1 = data["drift_w_rad_s"], data["drift_coeff"][0, :, 18, :]  # N/m^2 per A^2
+    sea = SeaStateParams(band_low_factor=0.1, band_high_factor=40.0)  # the whole RAO band
+    spec = make_spectrum(sea, (float(w[0]), float(w[-1])))
+    wf = np.linspace(spec.omega_lo, spec.omega_hi, 4001)
+    s = spec(wf)
+    return np.array([-2.0 * np.trapezoid(s * np.interp(wf, w, d1[:, k]), wf)
+                     for k in range(d1.shape[1])])
+
+
+def test_surge_drift_heading_convention_is_head_sea_zero():
+    # (2.33) is fitted with beta = 0 in head seas (the seed's ref. [18]); ShipX integrated over
+    # the sea-state-5 spectrum gives 75.2, 88.6, 124.6, 142.2 kN at 0, 2.57, 5.14, 7.72 m/s
+    model = DriftModel(SeaStateParams(), DriftParams())
+    speeds = np.array([0.0, 2.572222, 5.144444, 7.716667])
+    shipx = _shipx_head_sea_resistance_n()[:4]
+    assert shipx / 1e3 == pytest.approx([75.2, 88.6, 124.6, 142.2], abs=1.5)
+    head = np.array([-model.loads(u, math.pi)[0] for u in speeds])  # 85.0, 151.3, 185.3, 187.2
+    assert head / 1e3 == pytest.approx([85.0, 151.3, 185.3, 187.2], abs=0.5)
+    assert np.all(np.diff(head) > 0.0) and np.all(np.diff(shipx) > 0.0)  # both rise with speed
+    # within ~30 % at the ends (+13 % at 0 m/s, +32 % at 7.72 m/s), +71 % / +49 % between
+    assert head[[0, 3]] == pytest.approx(shipx[[0, 3]], rel=0.35)
+    assert np.all(head < 1.75 * shipx)
+    # the other convention (beta = 0 following) falls with speed: 155.5 -> 89.4 kN
+    following = np.array([-model.loads(u, 0.0)[0] for u in speeds])
+    assert np.all(np.diff(following) < 0.0)
+    assert following[3] < 0.65 * shipx[3]
 
 
 def test_sway_and_yaw_drift_are_2_34_to_2_39_as_printed():

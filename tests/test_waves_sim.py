@@ -107,8 +107,9 @@ def test_cli_waves_loads_json_and_plot(capsys, tmp_path):
     png = tmp_path / "loads.png"
     out = _cli_json(capsys, ["waves", "loads", "--heading-deg", "90", "--speed", "10",
                              "--duration", "600", "--json", "--plot", str(png)])
-    assert set(out) == {"surge", "sway", "roll", "yaw"}
-    for stats in out.values():
+    assert set(out) == {"surge", "sway", "roll", "yaw", "speed_mps", "rao_speed_mps"}
+    assert out["speed_mps"] == out["rao_speed_mps"] == 10.0
+    for stats in (out[k] for k in ("surge", "sway", "roll", "yaw")):
         assert set(stats) == {"std", "max", "mean", "encounter_freq_radps"}
     assert out["sway"]["std"] == pytest.approx(1.43e7, rel=0.1)  # long-crested beam sea
     # mean = drift 8.35e5 N + what the first order leaves over 600 s, ~ std / (omega_e T)
@@ -116,6 +117,22 @@ def test_cli_waves_loads_json_and_plot(capsys, tmp_path):
     assert out["surge"]["mean"] == pytest.approx(-2.063e5, rel=1e-3)  # added resistance
     assert out["roll"]["encounter_freq_radps"] == pytest.approx(0.75, abs=0.08)
     assert png.stat().st_size > 10_000
+
+
+def test_cli_waves_loads_reports_the_clamped_rao_speed(capsys):
+    # --speed 15 used to be silently clamped to the RAO grid's 20 kn = 10.289 m/s
+    assert main(["waves", "loads", "--speed", "15", "--duration", "20", "--components", "20",
+                 "--json"]) == 0
+    cap = capsys.readouterr()
+    out = json.loads(cap.out)
+    assert out["speed_mps"] == 15.0
+    assert out["rao_speed_mps"] == pytest.approx(10.28889, abs=1e-5)
+    assert "warning: --speed 15 m/s is outside the RAO speed grid" in cap.err
+    assert "10.289 m/s" in cap.err
+    assert main(["waves", "loads", "--speed", "8", "--duration", "20", "--components", "20",
+                 "--json"]) == 0
+    cap = capsys.readouterr()
+    assert json.loads(cap.out)["rao_speed_mps"] == 8.0 and "warning" not in cap.err
 
 
 def test_cli_waves_roll_json(capsys):

@@ -11,11 +11,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq, least_squares
+from scipy.optimize import least_squares
 
 from sim_bridge.s175.model import ModelDomainError, make_core
 from sim_bridge.s175.params import S175Params
 from sim_bridge.s175.simulator import S175Simulator, initial_state
+from sim_bridge.s175.trim import straight_speed_mps, straight_trim_rpm
 
 __all__ = ["Equilibrium", "LinearModel", "find_equilibrium", "linearize", "trim_shaft_rpm"]
 
@@ -61,16 +62,11 @@ class LinearModel:
 
 
 def trim_shaft_rpm(params: S175Params, u_mps: float) -> float:
-    """Shaft speed that makes ``u`` steady straight ahead (66.8523 rpm at 7 m/s)."""
-    core = make_core(params)
+    """Shaft speed <= n_max that makes ``u`` steady straight ahead (66.8523 rpm at 7 m/s).
 
-    def udot(n: float) -> float:
-        return core(u_mps, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, n, 0.0, n, 0, 0, 0, 0)[0]
-
-    lo, hi = 1.0, 1.5 * params.n_max_rpm
-    if udot(lo) > 0 or udot(hi) < 0:
-        raise ModelDomainError(f"S175: no shaft speed in [{lo}, {hi}] rpm keeps u = {u_mps} m/s")
-    return brentq(udot, lo, hi, xtol=1e-13, rtol=1e-15)
+    Raises ModelDomainError when even ``n_max`` cannot hold ``u`` (names the most it can).
+    """
+    return straight_trim_rpm(params, u_mps, xtol=1e-13)
 
 
 def _turn_residual(core, delta: float, n: float, z: np.ndarray) -> np.ndarray:
@@ -94,10 +90,7 @@ def find_equilibrium(params: S175Params, *, delta_rad: float = 0.0, u_mps: float
             raise ValueError("give u_mps (to trim the shaft) or n_rpm")
         n_rpm = trim_shaft_rpm(params, u_mps)
     if delta_rad == 0.0:
-        u0 = u_mps if u_mps is not None else n_rpm / 9.5503
-        core = make_core(params)
-        u_eq = brentq(lambda u: core(u, 0, 0, 0, 0, 0, 0, 0, 0, n_rpm, 0, n_rpm, 0, 0, 0, 0)[0],
-                      0.3 * u0, 3.0 * u0 + 1.0, xtol=1e-13)
+        u_eq = straight_speed_mps(params, n_rpm, xtol=1e-13)
         return Equilibrium(u_eq, 0.0, 0.0, 0.0, n_rpm, 0.0)
     # steady turn: settle by simulation, then polish the fixed point
     sim = S175Simulator(params, initial_state(n_rpm / 9.5503, n_rpm, delta_rad=delta_rad), 0.5)

@@ -2,7 +2,10 @@
 
 Definitions (ITTC): advance = distance along the approach course when the heading has changed
 by 90 deg; transfer = distance normal to it at 90 deg; tactical diameter = normal distance at
-180 deg. Steady values are means over the last ``steady_window_s`` of the run.
+180 deg. Steady values are means over the last ``steady_window_s`` of the run; ``steady``
+says whether they are: the yaw rate over that window varies (max - min) by less than
+``STEADY_R_VARIATION`` (2 %) of its mean and the heading has turned more than 360 deg.
+Otherwise the steady_* values are transients (run longer).
 """
 
 from __future__ import annotations
@@ -12,10 +15,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim_bridge.s175.model import ModelDomainError
 from sim_bridge.s175.params import S175Params
 from sim_bridge.s175.simulator import S175Simulator, Trajectory, initial_state
 
-__all__ = ["TurnResult", "ZigzagResult", "turning_circle", "zigzag"]
+__all__ = ["STEADY_R_VARIATION", "TurnResult", "ZigzagResult", "turning_circle", "zigzag"]
+
+STEADY_R_VARIATION = 0.02  # (max - min) / |mean| of r over the steady window
 
 
 @dataclass(frozen=True, slots=True)
@@ -29,9 +35,10 @@ class TurnResult:
     steady_phi_deg: float
     max_phi_deg: float
     steady_diameter_m: float
+    steady: bool  # the steady_* values are steady (see the module docstring)
     trajectory: Trajectory
 
-    def metrics(self) -> dict[str, float]:
+    def metrics(self) -> dict[str, float | bool]:
         return {k: getattr(self, k) for k in self.__slots__ if k != "trajectory"}  # type: ignore[attr-defined]
 
 
@@ -55,10 +62,25 @@ def _crossing(t: np.ndarray, turned: np.ndarray, values: np.ndarray, level: floa
     return float(values[k - 1] + w * (values[k] - values[k - 1]))
 
 
+def _check_rudder(params: S175Params, rudder_rad: float) -> None:
+    if not abs(rudder_rad) <= params.delta_max_rad + 1e-12:
+        raise ModelDomainError(f"S175: rudder {math.degrees(rudder_rad):.4g} deg exceeds "
+                               f"delta_max {math.degrees(params.delta_max_rad):.4g} deg (the "
+                               "steering gear would saturate it)")
+
+
+def _is_steady(r_tail: np.ndarray, turned_rad: float) -> bool:
+    mean = float(np.mean(r_tail))
+    spread = float(np.max(r_tail) - np.min(r_tail))
+    return bool(mean != 0.0 and spread < STEADY_R_VARIATION * abs(mean)
+                and turned_rad > 2.0 * math.pi)
+
+
 def turning_circle(params: S175Params, *, u0_mps: float, n_rpm: float, rudder_rad: float,
                    duration_s: float = 600.0, dt: float = 0.1,
                    steady_window_s: float = 100.0) -> TurnResult:
     """Rudder to ``rudder_rad`` at t = 0 from a straight run at ``u0``, shaft held at ``n``."""
+    _check_rudder(params, rudder_rad)
     sim = S175Simulator(params, initial_state(u0_mps, n_rpm), dt)
     traj = sim.run(duration_s, lambda t, x: (rudder_rad, n_rpm))
     x = traj.x
@@ -77,6 +99,7 @@ def turning_circle(params: S175Params, *, u0_mps: float, n_rpm: float, rudder_ra
         steady_phi_deg=math.degrees(float(phi[tail].mean())),
         max_phi_deg=math.degrees(float(phi[k_max])),
         steady_diameter_m=2.0 * math.hypot(u_s, v_s) / abs(r_s) if r_s else math.inf,
+        steady=_is_steady(x[tail, 2], float(turned[-1])),
         trajectory=traj,
     )
 
@@ -87,6 +110,7 @@ def zigzag(params: S175Params, *, u0_mps: float, n_rpm: float, rudder_rad: float
 
     Overshoot i = how far the heading goes beyond the check heading after switch i.
     """
+    _check_rudder(params, rudder_rad)
     sim = S175Simulator(params, initial_state(u0_mps, n_rpm), dt)
     side = 1.0
     switches: list[float] = []

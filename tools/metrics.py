@@ -6,18 +6,37 @@ import math
 
 import numpy as np
 
-__all__ = ["convergence_time", "path_metrics"]
+__all__ = ["convergence_time", "path_metrics", "rudder_reversals"]
 
 
 def convergence_time(t: np.ndarray, e: np.ndarray, threshold_m: float) -> float:
-    """Time after which |e| stays below ``threshold_m`` (t_con); NaN if it ends above it."""
-    above = np.flatnonzero(np.abs(e) >= threshold_m)
+    """Time after which |e| stays below ``threshold_m`` (t_con); NaN if it ends above it.
+
+    Non-finite samples of e (NaN, inf) count as above the threshold: a run that ends in NaN
+    has not converged.
+    """
+    e = np.asarray(e, float)
+    above = np.flatnonzero(~(np.abs(e) < threshold_m))  # NaN compares False: counts as above
     if above.size == 0:
         return float(t[0])
     last = above[-1]
     if last == len(t) - 1:
         return math.nan
     return float(t[last + 1])
+
+
+def rudder_reversals(t: np.ndarray, delta: np.ndarray, deadband_radps: float) -> int:
+    """How often the rudder rate changes sign, ignoring rates below ``deadband_radps``.
+
+    Counts back-and-forth rudder motion (oscillation) without the creeping of a settling
+    rudder: a smooth approach with one counter-rudder gives 2.
+    """
+    t, delta = np.asarray(t, float), np.asarray(delta, float)
+    if len(t) < 3:
+        return 0
+    rate = np.diff(delta) / np.diff(t)
+    moving = np.sign(rate[np.abs(rate) > deadband_radps])
+    return int(np.count_nonzero(np.diff(moving) != 0))
 
 
 def path_metrics(t: np.ndarray, e: np.ndarray, delta: np.ndarray,

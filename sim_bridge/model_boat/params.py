@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from hal.params import load_toml, param
+from hal.params import check_ranges, load_toml, param
 
 __all__ = ["DEFAULT_CONFIG", "HullParams", "ModelBoatParams", "PropellerParams", "RudderParams",
            "load_model_boat_params"]
@@ -40,6 +40,9 @@ class HullParams:
     residual_resistance_coefficient: float = param(0.0005, "-", (0.0, 0.01),
                                                    "residual (wave) resistance coefficient C_R")
 
+    def __post_init__(self) -> None:
+        check_ranges(self)  # direct construction skips the loader's range checks
+
 
 @dataclass(frozen=True, slots=True)
 class PropellerParams:
@@ -55,6 +58,9 @@ class PropellerParams:
     thrust_deduction: float = param(0.10, "-", (0.0, 0.5), "thrust deduction t")
     n_max_rpm: float = param(6000.0, "rpm", (10.0, 60000.0),
                              "largest propeller speed the plant accepts (|n| <= n_max)")
+
+    def __post_init__(self) -> None:
+        check_ranges(self)  # direct construction skips the loader's range checks
 
 
 @dataclass(frozen=True, slots=True)
@@ -81,6 +87,9 @@ class RudderParams:
                                     (math.radians(10.0), math.radians(90.0)),
                                     "largest rudder angle the plant accepts (the mechanical "
                                     "stops at +/-30 deg belong to the servo model)", edge="deg")
+
+    def __post_init__(self) -> None:
+        check_ranges(self)  # direct construction skips the loader's range checks
 
     @property
     def area_m2(self) -> float:

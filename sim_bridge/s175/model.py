@@ -69,6 +69,7 @@ def make_core(params: S175Params) -> RhsCore:
     nmax, n_thr = params.n_max_rpm, params.n_threshold_rps
     tn_coeff, tn_low = params.t_n_coeff_s_rps, params.t_n_low_s
     umin, phimax = params.speed_min_mps, params.phi_limit_rad
+    umax, rpmax = params.speed_max_mps, params.yaw_rate_nondim_max
     delta_tol = dmax + 1e-3
     sin, cos, atan, sqrt, isfinite = math.sin, math.cos, math.atan, math.sqrt, math.isfinite
 
@@ -86,14 +87,21 @@ def make_core(params: S175Params) -> RhsCore:
                                    f"u=({delta_c}, {n_c}), tau=({Xe}, {Ye}, {Ke}, {Ne}))")
         U2 = u * u + v * v
         U = sqrt(U2)
-        if umin > U or u <= 0.0:
+        if not umin <= U <= umax or u <= 0.0:
             raise ModelDomainError(f"S175: speed U={U:.4g} m/s, u={u:.4g} m/s; the model "
-                                   f"needs u > 0 and U >= {umin} m/s")
+                                   f"needs u > 0 and {umin:g} <= U <= {umax:g} m/s")
+        if abs(r) * L > rpmax * U:
+            raise ModelDomainError(f"S175: non-dimensional yaw rate |r'| = |r| L / U = "
+                                   f"{abs(r) * L / U:.3g} exceeds the model's limit "
+                                   f"yaw_rate_nondim_max = {rpmax:g} (r={r:.4g} rad/s)")
         if n <= 0.0 or n > 1.5 * nmax:
             raise ModelDomainError(f"S175: shaft speed n={n:.4g} rpm outside (0, {1.5 * nmax}]")
-        if abs(phi) > phimax or abs(delta) > delta_tol:
-            raise ModelDomainError(f"S175: roll {math.degrees(phi):.2f} deg or rudder "
-                                   f"{math.degrees(delta):.2f} deg outside the model's range")
+        if abs(phi) > phimax:
+            raise ModelDomainError(f"S175: roll {math.degrees(phi):.2f} deg exceeds the "
+                                   f"model's limit phi_limit = {math.degrees(phimax):g} deg")
+        if abs(delta) > delta_tol:
+            raise ModelDomainError(f"S175: rudder angle {math.degrees(delta):.2f} deg exceeds "
+                                   f"the steering gear's delta_max = {math.degrees(dmax):g} deg")
         if n_c < 0.0 or abs(delta_c) > 0.5 * math.pi:
             raise ModelDomainError(f"S175: command delta_c={delta_c:.4g} rad, n_c={n_c:.4g} "
                                    "rpm (needs |delta_c| <= pi/2, n_c >= 0)")

@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from hal.params import load_toml, param
+from hal.params import check_ranges, load_toml, param
 
 __all__ = ["DEFAULT_CONFIG", "S175Params", "load_s175_params"]
 
@@ -32,12 +32,19 @@ class S175Params:
                                    "shaft speed where T_n switches to its low-speed value")
     speed_min_mps: float = param(0.5, "m/s", (0.01, 5.0),
                                  "smallest total speed U the normalised model accepts")
+    speed_max_mps: float = param(15.0, "m/s", (1.0, 50.0),
+                                 "largest total speed U the model is trusted at")
+    yaw_rate_nondim_max: float = param(1.5, "-", (0.1, 10.0),
+                                       "largest non-dimensional yaw rate |r'| = |r| L / U the "
+                                       "model is trusted at")
     phi_limit_rad: float = param(math.radians(45.0), "rad", (math.radians(5.0), math.radians(80.0)),
                                  "largest roll angle the model is trusted at", edge="deg")
 
     def __post_init__(self) -> None:
-        if self.t_n_coeff_s_rps / self.n_threshold_rps <= 0:
-            raise ValueError("shaft time constant must be positive")
+        check_ranges(self)  # direct construction skips the loader's range checks
+        if self.speed_max_mps <= self.speed_min_mps:
+            raise ValueError(f"S175Params: speed_max_mps = {self.speed_max_mps:g} m/s must "
+                             f"exceed speed_min_mps = {self.speed_min_mps:g} m/s")
 
 
 def load_s175_params(path: str | Path = DEFAULT_CONFIG) -> S175Params:

@@ -3,9 +3,20 @@
 - Surge (2.33): the 15-term polynomial in u [m/s] and beta [rad] with the Table 2.2
   coefficients (S175, sea state 5). It is a mean added resistance in kN (positive, largest
   near beam seas); the surge force is X = surge_scale_n * f1 = -1000 N * f1, scaled by
-  (Hs / 3.25 m)^2 for other wave heights. Fitted for beta in [0, pi] only, so beta is folded
-  (port/starboard symmetry): beta_f = |wrap(beta)| in [0, pi]. u is clamped to the fit's
-  range [0, 10.289] m/s (the RAO speed grid).
+  (Hs / 3.25 m)^2 for other wave heights. u is clamped to the fit's range [0, 10.289] m/s
+  (the RAO speed grid).
+- Heading convention of (2.33): the polynomial is evaluated at beta_p = pi - |wrap(beta)|,
+  i.e. beta_p = 0 is HEAD sea, while this project's beta (2.30, ShipX) has 0 = following.
+  The seed does not say which convention its ref. [18] fitted; the evidence for head = 0:
+  (a) at beta_p = 0 the resistance rises with speed (85, 151, 185, 187 kN at 0, 2.57, 5.14,
+  7.72 m/s) as head-sea added resistance does, at beta_p = pi it falls (155 -> 89 kN);
+  (b) the repo's ShipX drift coefficients (data/s175_shipx_rao.npz, 2 int S D dw, sea
+  state 5) give head-sea added resistance 75, 89, 125, 142, 131 kN over the speed grid;
+  (c) over the head sector (beta 120-180 deg) the polynomial correlates with ShipX at 0.68
+  with beta_p = pi - |beta|, 0.43 with beta_p = |beta|. The magnitudes agree only roughly
+  (+13 % at 0 m/s, +71 % at 2.57, +49 % at 5.14, +32 % at 7.72, +19 % at 10.29 m/s) and ShipX
+  gives only 12-38 kN in beam seas where (2.33) gives 206-294 kN (ShipX's loading condition
+  differs, see docs/waves.md). Port/starboard symmetric; beam seas are the same either way.
 - Sway and yaw (2.34)-(2.39): f2 = C_f2 1/2 rho g L zeta^2 sin(beta) C_Y(lambda/L),
   f6 = C_f6 1/2 rho g L^2 zeta^2 sin(beta) C_N(lambda/L), as printed, with the seed's
   C_f2 = 0.2535, C_f6 = 0.5211 (sea state 5, 10 m/s) at every speed. zeta (mean amplitude)
@@ -45,7 +56,7 @@ class DriftLoads:
 
 
 def surge_polynomial(u_mps: float, beta_rad: float) -> float:
-    """(2.33) as printed (Table 2.2 units, kN), beta in [0, pi]."""
+    """(2.33) as printed (Table 2.2 units, kN), at the fit's heading beta_p in [0, pi], 0 = head."""
     return sum(c * u_mps**i * beta_rad**j for (i, j), c in TABLE_2_2.items())
 
 
@@ -89,7 +100,7 @@ class DriftModel:
         if not self.enabled:
             return 0.0, 0.0, 0.0
         u = min(max(u_mps, 0.0), U_FIT_MAX)
-        b = abs(math.remainder(beta_rad, 2.0 * math.pi))  # fold to [0, pi]
+        b = math.pi - abs(math.remainder(beta_rad, 2.0 * math.pi))  # beta_p: 0 = head sea
         poly = 0.0
         for coeffs in reversed(self._horner):  # (2.33) = p0(b) + u p1(b) + u^2 p2(b)
             acc = 0.0

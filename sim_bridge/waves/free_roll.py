@@ -19,11 +19,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
-from sim_bridge.s175.model import make_core
 from sim_bridge.s175.params import S175Params
 from sim_bridge.s175.simulator import S175Simulator, initial_state
+from sim_bridge.s175.trim import straight_trim_rpm
 from sim_bridge.waves.field import WaveField
 from sim_bridge.waves.params import WaveParams
 
@@ -47,18 +46,11 @@ class FreeRollResult:
 
 
 def shaft_rpm_for_speed(s175: S175Params, u_mps: float, surge_load_n: float = 0.0) -> float:
-    """Shaft speed [rpm] at which straight running at u is an equilibrium with load X."""
-    core = make_core(s175)
+    """Shaft speed [rpm] <= n_max at which straight running at u is an equilibrium with load X.
 
-    def u_dot(n_rpm: float) -> float:
-        return core(u_mps, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, n_rpm, 0.0, n_rpm,
-                    surge_load_n, 0.0, 0.0, 0.0)[0]
-
-    lo, hi = 1.0, 1.5 * s175.n_max_rpm
-    if u_dot(lo) * u_dot(hi) > 0.0:
-        raise ValueError(f"waves: no shaft speed in [{lo:g}, {hi:g}] rpm holds u = {u_mps:g} "
-                         f"m/s against a surge load of {surge_load_n:.4g} N")
-    return float(brentq(u_dot, lo, hi, xtol=1e-10))
+    Raises ModelDomainError (a ValueError) when no shaft speed up to n_max holds u.
+    """
+    return straight_trim_rpm(s175, u_mps, surge_load_n)
 
 
 def free_roll(wave: WaveParams | None = None, *, speed_mps: float = 10.0,

@@ -1,4 +1,7 @@
-"""Run the benchmarks: ``python -m tools.bench [NAME ...]`` (NAME filters ``bench_NAME``)."""
+"""Run the benchmarks: ``python -m tools.bench [NAME ...]`` (NAME filters ``bench_NAME``).
+
+Exit status 1 when any target is not met, 0 otherwise.
+"""
 
 from __future__ import annotations
 
@@ -7,6 +10,8 @@ import pkgutil
 import sys
 
 import tools.bench as pkg
+
+__all__ = ["main"]
 
 
 def main(argv: list[str]) -> int:
@@ -22,7 +27,7 @@ def main(argv: list[str]) -> int:
             print(result.line(), flush=True)
             unmet += result.met is False
     print(f"== {unmet} target(s) not met" if unmet else "== all targets met")
-    return 0
+    return 1 if unmet else 0
 
 
 if __name__ == "__main__":

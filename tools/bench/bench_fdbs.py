@@ -46,12 +46,20 @@ def poses_along(path: CurvedPath, count: int, seed: int = 3) -> list[tuple[float
     return out
 
 
-def _stepper(errors, ctrl: FdbsFollower, poses):
+def _stepper(errors, ctrl: FdbsFollower, poses, reset=None):
+    """One guidance + FDBS step per call, cycling through ``poses``.
+
+    ``reset`` (the path's) is called whenever the poses restart at the path's start, so every
+    timed pass measures the same walk along the path (without it, passes after the first
+    start at the path's start with the search window still at its end: a stuck search).
+    """
     it = [0]
     n = len(poses)
 
     def one() -> None:
         i = it[0]
+        if i == 0 and reset is not None:
+            reset()
         x, y, psi = poses[i]
         it[0] = (i + 1) % n
         err = errors(x, y, psi)
@@ -65,8 +73,7 @@ def run() -> list[Result]:
     path = CurvedPath.from_waypoints(zigzag(), 60.0)
     poses = poses_along(path, 4000)
     ctrl = FdbsFollower(FdbsParams())
-    path.reset()
-    windowed = per_call_us(_stepper(path.errors, ctrl, poses), len(poses), repeat=5)
+    windowed = per_call_us(_stepper(path.errors, ctrl, poses, path.reset), len(poses), repeat=5)
 
     def brute(x: float, y: float, psi: float):
         _, pr = path.closest_brute(x, y)
@@ -75,7 +82,7 @@ def run() -> list[Result]:
     brute_us = per_call_us(_stepper(brute, ctrl, poses), 400, repeat=3)
     law_us = per_call_us(lambda: ctrl.step(FollowerInput(0.0, 10.0, 0.1, 7.0, 0.001)), 20000)
     wp = WaypointPath(zigzag(), 1000.0)
-    wp_us = per_call_us(_stepper(wp.errors, ctrl, poses), len(poses), repeat=5)
+    wp_us = per_call_us(_stepper(wp.errors, ctrl, poses, wp.reset), len(poses), repeat=5)
     return [
         Result("FDBS step + closest point, 100 way-points", windowed, brute_us, "us",
                "brute force over 197 segments", "<= 20 us", windowed <= 20.0),

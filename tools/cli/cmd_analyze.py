@@ -109,4 +109,7 @@ def _text(p: dict) -> str:
         err = ", ".join(f"{k} {100 * v:.1f} %" for k, v in
                         p["relative_error_vs_simulated"].items() if v is not None)
         lines.append(f"analysis vs simulation: {err}")
+    lines.append(f"note: {p['seed']['note']}" + (
+        "" if p["heading_deg"] % 360.0 == 270.0 else
+        f"; this run has beta = {p['heading_deg']:g} deg: compare magnitudes, not signs"))
     return "\n".join(lines)

@@ -30,7 +30,7 @@ def run(args: argparse.Namespace) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     turn_png, zz_png = args.out / "s175_turn20.png", args.out / "s175_zigzag10.png"
     plot_turn([(20.0, turn)], turn_png)
-    plot_zigzag(zz, 10.0, zz_png)
+    plot_zigzag(zz, 10.0, 10.0, zz_png)
     m = turn.metrics()
     text = (
         "S175 in calm water, 7 m/s approach, shaft 66.85 rpm\n"

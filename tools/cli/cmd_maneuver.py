@@ -5,11 +5,12 @@ from __future__ import annotations
 import argparse
 import math
 
+from sim_bridge.s175.params import S175Params
 from tools.cli.common import add_output_args, emit, new_figure, save_figure
 from tools.cli.s175_args import add_s175_args, s175_params_from
 from tools.maneuvers import turning_circle, zigzag
 
-__all__ = ["register"]
+__all__ = ["register", "zigzag_title"]
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,14 +32,21 @@ def register(sub: argparse._SubParsersAction) -> None:
         k.set_defaults(func=run_turn if kind == "turn" else run_zigzag)
 
 
-def _check(args: argparse.Namespace) -> None:
+def _check(args: argparse.Namespace) -> S175Params:
+    """Validate the run arguments; return the S175 parameters (limits overridden)."""
     if not (args.duration > 0 and args.dt > 0 and args.dt <= args.duration):
         raise ValueError(f"need 0 < dt <= duration, got dt={args.dt}, duration={args.duration}")
+    params = s175_params_from(args)
+    limit = math.degrees(params.delta_max_rad)
+    if not abs(args.rudder_deg) <= limit + 1e-9:
+        raise ValueError(f"--rudder-deg {args.rudder_deg:g} exceeds delta_max {limit:g} deg "
+                         f"(from {args.config} or --delta-max-deg); the steering gear would "
+                         "saturate it")
+    return params
 
 
 def run_turn(args: argparse.Namespace) -> int:
-    _check(args)
-    params = s175_params_from(args)
+    params = _check(args)
     res = turning_circle(params, u0_mps=args.u0, n_rpm=args.n_rpm,
                          rudder_rad=math.radians(args.rudder_deg), duration_s=args.duration,
                          dt=args.dt)
@@ -48,6 +56,10 @@ def run_turn(args: argparse.Namespace) -> int:
             f"tactical diameter {m['tactical_diameter_m']:.1f} m\n"
             f"  steady u {m['steady_u_mps']:.3f} m/s, r {m['steady_r_radps']:.5f} rad/s, "
             f"heel {m['steady_phi_deg']:.2f} deg (largest transient {m['max_phi_deg']:.2f} deg)")
+    if not m["steady"]:
+        text += ("\n  WARNING: not steady in the last 100 s (yaw rate varies by >= 2 % of its "
+                 "mean or the heading turned <= 360 deg): the steady_* values are transients; "
+                 "run longer (--duration)")
     emit(args, {"maneuver": "turn", "rudder_deg": args.rudder_deg, **m}, text)
     if args.plot:
         plot_turn([(args.rudder_deg, res)], args.plot)
@@ -55,8 +67,7 @@ def run_turn(args: argparse.Namespace) -> int:
 
 
 def run_zigzag(args: argparse.Namespace) -> int:
-    _check(args)
-    params = s175_params_from(args)
+    params = _check(args)
     res = zigzag(params, u0_mps=args.u0, n_rpm=args.n_rpm,
                  rudder_rad=math.radians(args.rudder_deg),
                  heading_rad=math.radians(args.heading_deg), duration_s=args.duration, dt=args.dt)
@@ -66,8 +77,13 @@ def run_zigzag(args: argparse.Namespace) -> int:
     emit(args, {"maneuver": "zigzag", "rudder_deg": args.rudder_deg,
                 "heading_deg": args.heading_deg, **res.metrics()}, text)
     if args.plot:
-        plot_zigzag(res, args.rudder_deg, args.plot)
+        plot_zigzag(res, args.rudder_deg, args.heading_deg, args.plot)
     return 0
+
+
+def zigzag_title(rudder_deg: float, heading_deg: float) -> str:
+    """ "zigzag 20/10": rudder angle / check heading, ITTC style."""
+    return f"zigzag {rudder_deg:g}/{heading_deg:g}"
 
 
 def plot_turn(runs, path) -> None:
@@ -86,11 +102,11 @@ def plot_turn(runs, path) -> None:
     save_figure(fig, path)
 
 
-def plot_zigzag(res, rudder_deg: float, path) -> None:
+def plot_zigzag(res, rudder_deg: float, heading_deg: float, path) -> None:
     fig, ax = new_figure(1, 1, size=(9, 4))
     tr = res.trajectory
     ax[0][0].plot(tr.t, [math.degrees(v) for v in tr.x[:, 5]], label="heading psi")
     ax[0][0].plot(tr.t, [math.degrees(v) for v in tr.x[:, 8]], label="rudder delta")
-    ax[0][0].set(xlabel="t [s]", ylabel="[deg]", title=f"zigzag {rudder_deg:g}/{rudder_deg:g}")
+    ax[0][0].set(xlabel="t [s]", ylabel="[deg]", title=zigzag_title(rudder_deg, heading_deg))
     ax[0][0].legend()
     save_figure(fig, path)

@@ -5,13 +5,14 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import sys
 from pathlib import Path
 
 from hal.params import replace_checked
 from sim_bridge.waves.field import WaveField
 from sim_bridge.waves.free_roll import free_roll
 from sim_bridge.waves.params import DEFAULT_CONFIG, WaveParams, load_wave_params
-from sim_bridge.waves.rao import DOFS
+from sim_bridge.waves.rao import DOFS, load_force_raos
 from sim_bridge.waves.series import expected_statistics, load_series, load_statistics
 from tools.cli.common import add_output_args, emit, new_figure, save_figure
 
@@ -65,8 +66,22 @@ def _wave_params(args: argparse.Namespace) -> WaveParams:
     return dataclasses.replace(params, sea=sea)
 
 
+def _rao_speed(args: argparse.Namespace, params: WaveParams) -> float:
+    """The speed the RAOs (and the drift fit) are evaluated at; warns on stderr if clamped."""
+    lp = params.loads
+    grid = load_force_raos(lp.roll_arm_m, lp.yaw_arm_m).speed_mps
+    lo, hi = float(grid[0]), float(grid[-1])
+    used = min(max(args.speed, lo), hi)
+    if used != args.speed and lp.speed_outside_grid == "clamp":
+        sys.stderr.write(f"wavepilot waves: warning: --speed {args.speed:g} m/s is outside the "
+                         f"RAO speed grid [{lo:g}, {hi:.5g}] m/s; the wave loads use "
+                         f"{used:.5g} m/s (rao_speed_mps)\n")
+    return used
+
+
 def run_loads(args: argparse.Namespace) -> int:
     params = _wave_params(args)
+    rao_speed = _rao_speed(args, params)
     # no dynamics here, so no ramp-in: the statistics cover the whole record
     field = WaveField(dataclasses.replace(params, loads=dataclasses.replace(params.loads,
                                                                              ramp_s=0.0)))
@@ -83,7 +98,10 @@ def run_loads(args: argparse.Namespace) -> int:
                      f"{e.std:10.4g})  max|f| {s.max:10.4g} {_UNITS[name]:<4} "
                      f"omega_e {s.encounter_freq_radps:.3f} rad/s (expected "
                      f"{e.encounter_freq_radps:.3f})")
-    emit(args, {name: stats[name].as_dict() for name in DOFS}, "\n".join(lines))
+    if rao_speed != args.speed:
+        lines.insert(1, f"  (RAOs and drift evaluated at {rao_speed:.5g} m/s, the grid's edge)")
+    emit(args, {**{name: stats[name].as_dict() for name in DOFS}, "speed_mps": args.speed,
+                "rao_speed_mps": rao_speed}, "\n".join(lines))
     if args.plot:
         _plot_loads(series, args.heading_deg, args.plot)
     return 0
@@ -91,6 +109,7 @@ def run_loads(args: argparse.Namespace) -> int:
 
 def run_roll(args: argparse.Namespace) -> int:
     params = _wave_params(args)
+    rao_speed = _rao_speed(args, params)
     res = free_roll(params, speed_mps=args.speed, beta_rad=params.sea.heading_rad,
                     duration_s=args.duration, dt_s=args.dt, include_drift=args.drift)
     payload = {
@@ -98,7 +117,8 @@ def run_roll(args: argparse.Namespace) -> int:
         "roll_std_deg": math.degrees(res.roll_std_rad),
         "roll_mean_deg": math.degrees(res.roll_mean_rad),
         "heading_change_deg": math.degrees(res.heading_change_rad),
-        "beta_deg": args.heading_deg, "speed_mps": args.speed, "n_rpm": res.n_rpm,
+        "beta_deg": args.heading_deg, "speed_mps": args.speed, "rao_speed_mps": rao_speed,
+        "n_rpm": res.n_rpm,
         "drift": bool(args.drift), "duration_s": args.duration,
     }
     text = (f"free roll, rudder 0, beta {args.heading_deg:g} deg, {args.speed:g} m/s "

@@ -22,14 +22,16 @@ from tools.experiments.exp_fdbs_common import (
     run_s175_case,
 )
 from tools.experiments.registry import ExperimentResult, RunRecord, experiment
+from tools.metrics import rudder_reversals
 
-__all__ = ["FIG32_CASES", "NOISE_FACTORS", "compare", "fdbs_delay", "fdbs_gains",
-           "fdbs_initial", "fdbs_noise", "linear_agreement_m"]
+__all__ = ["FIG32_CASES", "NOISE_FACTORS", "compare", "compare_deviations", "fdbs_delay",
+           "fdbs_gains", "fdbs_initial", "fdbs_noise", "linear_agreement_m"]
 
 GAINS_IC = (200.0, 0.0)  # Figure 3.1: a parallel offset (the seed does not state its IC)
 FIG32_CASES = ((100.0, -5.0), (500.0, -45.0), (1000.0, 15.0))  # (e0 m, psi_tilde0 deg)
 NOISE_FACTORS = (0.01, 0.05)  # p of "std = p |S|"; S = 100 m, 1 rad, 0.01 rad/s
 NOISE_SCALES = (100.0, 1.0, 0.01)
+REVERSAL_DEADBAND_RADPS = math.radians(0.01)  # rudder rates below this are not "motion"
 
 
 def _ic(e0: float, psi0: float) -> dict[str, float]:
@@ -89,10 +91,19 @@ def fdbs_delay() -> ExperimentResult:
     for delay in (0.0, 1.0, 5.0):
         run = run_s175_case(FdbsFollower(prof.fdbs("gain2")), prof, e0, psi0, 1500.0,
                             delay_s=delay)
-        runs.append(_s175_record(f"delay {delay:g} s", {"gains": "gain2", "delay_s": delay,
-                                                        **_ic(e0, psi0)}, run))
+        rec = _s175_record(f"delay {delay:g} s", {"gains": "gain2", "delay_s": delay,
+                                                  **_ic(e0, psi0)}, run)
+        rec.metrics["rudder_reversals"] = rudder_reversals(run.t, run.delta,
+                                                           REVERSAL_DEADBAND_RADPS)
+        runs.append(rec)
     return ExperimentResult("fdbs-delay", runs, {
-        "seed": "path following almost unaffected; oscillations in the rudder"})
+        "seed": "claimed by the seed (Fig. 3.3): path following almost unaffected; "
+                "oscillations in the rudder",
+        "rudder_reversals": "sign changes of the rudder rate, rates below 0.01 deg/s ignored",
+        "deviations": "the rudder oscillation is small here: the delay adds rudder reversals "
+                      "of 0.1-0.4 deg peak to peak during the approach (t 110-280 s at 5 s "
+                      "delay), the rudder-rate RMS barely changes (see the runs), and after "
+                      "convergence the rudder moves < 0.01 deg with any delay"})
 
 
 @experiment("fdbs-noise", "gain2 with white measurement noise on e, psi_tilde, r (Fig. 3.4)",
@@ -136,5 +147,26 @@ def compare() -> ExperimentResult:
             run = run_s175_case(ctrl, prof, e0, psi0, 1500.0)
             runs.append(_s175_record(f"{name} {tag}", params, run))
     return ExperimentResult("compare", runs, {
-        "seed": "FDBS fastest with least rudder; LQR slower with more rudder; linearised "
-                "FDBS slight overshoot"})
+        "seed": "claimed by the seed (Fig. 3.5): FDBS fastest with least rudder; LQR slower "
+                "with more rudder; linearised FDBS slight overshoot (see deviations)",
+        "deviations": compare_deviations(runs)})
+
+
+def compare_deviations(runs: list[RunRecord]) -> list[str]:
+    """The seed's Fig. 3.5 claims that these runs do not reproduce, with the numbers."""
+    by_name = {r.name: r.metrics for r in runs}
+    out = []
+    for e0, psi0_deg in FIG32_CASES:
+        tag = f"({e0:g} m, {psi0_deg:g} deg)"
+        fd, lin, lqr = (by_name[f"{n} {tag}"] for n in ("fdbs", "fdbs-linearised", "lqr"))
+        if lqr["t_con_s"] is not None and (fd["t_con_s"] is None
+                                           or lqr["t_con_s"] < fd["t_con_s"]):
+            out.append(f"from {tag} LQR converges faster than FDBS ({lqr['t_con_s']:.1f} s vs "
+                       f"{fd['t_con_s']:.1f} s; LQR overshoots {lqr['e_overshoot_m']:.2f} m "
+                       f"and uses {lqr['rudder_rms_deg']:.2f} vs {fd['rudder_rms_deg']:.2f} "
+                       "deg RMS rudder)")
+        if lin["e_overshoot_m"] <= fd["e_overshoot_m"]:
+            out.append(f"from {tag} the linearised FDBS overshoots no more than FDBS "
+                       f"({lin['e_overshoot_m']:.2f} m vs {fd['e_overshoot_m']:.2f} m; the "
+                       "seed has it overshoot slightly)")
+    return out

@@ -186,8 +186,23 @@ def fdbs_waves() -> ExperimentResult:
         params = {**base, "controller": name.rsplit(",", 1)[0], "waves": beta is not None}
         runs.append(_wave_record(name, params, wave_run(ctrl, beta, e0, duration)))
     analysis = steady_state_offset(prof.gain_set("set1"), WAVE_BETA_RAD)
+    t20 = {r.name: r.metrics["t_within_20m_s"] for r in runs}
     return ExperimentResult("fdbs-waves", runs, {
         "steady_state_analysis_gain_set_1": analysis.as_dict(), "seed_offset": SEED_OFFSET,
         "steady_statistics": f"means and spreads over t >= {STEADY_FROM_S:g} s",
-        "seed": "gain set 1: steady offset and rudder oscillation; gain scheduling reduces "
-                "both without slowing convergence"})
+        "seed": "claimed by the seed: gain set 1: steady offset and rudder oscillation; gain "
+                "scheduling reduces both without slowing convergence",
+        "deviations": _scheduling_note(t20)})
+
+
+def _scheduling_note(t20: dict[str, float | None]) -> str:
+    """How the 'no slower' finding depends on the switch (t_within_20m_s of the runs)."""
+    def fmt(name: str) -> str:
+        v = t20[f"{name}, waves"]
+        return "never" if v is None else f"{v:.1f} s"
+
+    return (f"'scheduling does not slow convergence' holds with the {WAVE_THRESHOLD_M:g} m "
+            f"t_con threshold only: the seed's pure switch at 20 m chatters at the boundary, "
+            f"so |e| < 20 m for good only after {fmt('gain scheduled')} vs "
+            f"{fmt('gain set 1')} for gain set 1; with a 5 m hysteresis band "
+            f"(run 'gain scheduled 5 m hysteresis') {fmt('gain scheduled 5 m hysteresis')}")
