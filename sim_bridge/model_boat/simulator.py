@@ -11,6 +11,7 @@ from scipy.optimize import brentq
 
 from sim_bridge.model_boat.model import N_STATES, ModelBoatDomainError, make_core
 from sim_bridge.model_boat.params import ModelBoatParams
+from sim_bridge.rk4 import rk4_step
 
 __all__ = ["DesignModel", "ExternalLoads3", "ModelBoatSimulator", "design_model",
            "initial_state", "trim_propeller_rpm"]
@@ -54,21 +55,9 @@ class ModelBoatSimulator:
     def step(self, delta_port: float, delta_stbd: float, n_port: float, n_stbd: float
              ) -> list[float]:
         """Advance by ``dt`` with actual rudder angles [rad] and propeller speeds [rpm]."""
-        core, h, t, x = self._core, self.dt, self.t, self.x
-        inp = (delta_port, delta_stbd, n_port, n_stbd)
-        tau0 = self._tau(t, x)
-        k1 = core(*x, *inp, *tau0)
-        x2 = [a + 0.5 * h * b for a, b in zip(x, k1, strict=True)]
-        tau_mid = self._tau(t + 0.5 * h, x2)
-        k2 = core(*x2, *inp, *tau_mid)
-        x3 = [a + 0.5 * h * b for a, b in zip(x, k2, strict=True)]
-        k3 = core(*x3, *inp, *tau_mid)
-        x4 = [a + h * b for a, b in zip(x, k3, strict=True)]
-        k4 = core(*x4, *inp, *self._tau(t + h, x4))
-        h6 = h / 6.0
-        self.x = [a + h6 * (b + 2.0 * c + 2.0 * d + e)
-                  for a, b, c, d, e in zip(x, k1, k2, k3, k4, strict=True)]
-        self.t = t + h
+        self.x = rk4_step(self._core, self.t, self.x, self.dt,
+                          (delta_port, delta_stbd, n_port, n_stbd), self._tau)
+        self.t += self.dt
         return self.x
 
 

@@ -12,6 +12,7 @@ from typing import Literal
 
 import numpy as np
 
+from sim_bridge.rk4 import rk4_step
 from sim_bridge.s175.model import N_STATES, ModelDomainError, make_core
 from sim_bridge.s175.params import S175Params
 
@@ -64,20 +65,8 @@ class S175Simulator:
         """One step with the commands held (zero-order hold); returns the new state."""
         if self.method == "solve_ivp":
             return self._step_ivp(delta_c, n_c)
-        core, h, t, x = self._core, self.dt, self.t, self.x
-        tau0 = self._tau(t, x)
-        k1 = core(*x, delta_c, n_c, *tau0)
-        x2 = [a + 0.5 * h * b for a, b in zip(x, k1, strict=True)]
-        tau_mid = self._tau(t + 0.5 * h, x2)
-        k2 = core(*x2, delta_c, n_c, *tau_mid)
-        x3 = [a + 0.5 * h * b for a, b in zip(x, k2, strict=True)]
-        k3 = core(*x3, delta_c, n_c, *tau_mid)
-        x4 = [a + h * b for a, b in zip(x, k3, strict=True)]
-        k4 = core(*x4, delta_c, n_c, *self._tau(t + h, x4))
-        h6 = h / 6.0
-        self.x = [a + h6 * (b + 2.0 * c + 2.0 * d + e)
-                  for a, b, c, d, e in zip(x, k1, k2, k3, k4, strict=True)]
-        self.t = t + h
+        self.x = rk4_step(self._core, self.t, self.x, self.dt, (delta_c, n_c), self._tau)
+        self.t += self.dt
         return self.x
 
     def _step_ivp(self, delta_c: float, n_c: float) -> list[float]:
