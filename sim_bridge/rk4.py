@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 
-__all__ = ["rk4_step"]
+import numpy as np
+
+__all__ = ["Rk4Plant", "rk4_step"]
 
 
 def rk4_step(core: Callable[..., Sequence[float]], t: float, x: list[float], h: float,
@@ -25,3 +28,35 @@ def rk4_step(core: Callable[..., Sequence[float]], t: float, x: list[float], h: 
     h6 = h / 6.0
     return [a + h6 * (b + 2.0 * c + 2.0 * d + e)
             for a, b, c, d, e in zip(x, k1, k2, k3, k4, strict=True)]
+
+
+class Rk4Plant:
+    """What every fixed-step plant simulator holds: ``t``, ``x`` (a list), ``dt``, the loads.
+
+    Subclasses give the scalar ``core``, the model's name, its state count and its domain error.
+    """
+
+    def __init__(self, core: Callable[..., Sequence[float]], x0: Sequence[float], dt: float,
+                 loads: Callable[[float, Sequence[float]], Sequence[float]] | None,
+                 t0: float, *, name: str, n_states: int, n_loads: int,
+                 domain_error: type[ValueError]) -> None:
+        if len(x0) != n_states:
+            raise domain_error(f"{name}: initial state needs {n_states} values, got {len(x0)}")
+        if not (dt > 0.0 and math.isfinite(dt)):
+            raise ValueError(f"{name} simulator: dt must be positive and finite, got {dt!r}")
+        self.dt, self.loads, self._core = float(dt), loads, core
+        self._zero = (0.0,) * n_loads
+        self.t = float(t0)
+        self.x: list[float] = [float(v) for v in x0]
+
+    @property
+    def state(self) -> np.ndarray:
+        return np.array(self.x)
+
+    def _tau(self, t: float, x: Sequence[float]) -> Sequence[float]:
+        return self._zero if self.loads is None else self.loads(t, x)
+
+    def _rk4(self, inputs: tuple[float, ...]) -> list[float]:
+        self.x = rk4_step(self._core, self.t, self.x, self.dt, inputs, self._tau)
+        self.t += self.dt
+        return self.x

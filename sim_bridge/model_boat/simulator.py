@@ -2,22 +2,19 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-import numpy as np
 from scipy.optimize import brentq
 
 from sim_bridge.model_boat.model import N_STATES, ModelBoatDomainError, make_core
 from sim_bridge.model_boat.params import ModelBoatParams
-from sim_bridge.rk4 import rk4_step
+from sim_bridge.rk4 import Rk4Plant
 
 __all__ = ["DesignModel", "ExternalLoads3", "ModelBoatSimulator", "design_model",
            "initial_state", "trim_propeller_rpm"]
 
 ExternalLoads3 = Callable[[float, Sequence[float]], Sequence[float]]  # (t, x) -> (X, Y, N)
-_ZERO3 = (0.0, 0.0, 0.0)
 
 
 def initial_state(u_mps: float, *, x_m: float = 0.0, y_m: float = 0.0, psi_rad: float = 0.0,
@@ -26,7 +23,7 @@ def initial_state(u_mps: float, *, x_m: float = 0.0, y_m: float = 0.0, psi_rad: 
     return [u_mps, v_mps, r_radps, x_m, y_m, psi_rad]
 
 
-class ModelBoatSimulator:
+class ModelBoatSimulator(Rk4Plant):
     """Fixed-step RK4 of the hull plant; inputs are held over a step (zero-order hold).
 
     ``t`` and ``x`` (a list of 6 floats) are its only state. ``loads(t, x) -> (X, Y, N)`` adds
@@ -35,30 +32,14 @@ class ModelBoatSimulator:
 
     def __init__(self, params: ModelBoatParams, x0: Sequence[float], dt: float = 0.01, *,
                  loads: ExternalLoads3 | None = None, t0: float = 0.0) -> None:
-        if len(x0) != N_STATES:
-            raise ModelBoatDomainError(f"model boat: initial state needs 6 values, "
-                                       f"got {len(x0)}")
-        if not (dt > 0.0 and math.isfinite(dt)):
-            raise ValueError(f"model boat simulator: dt must be positive and finite, got {dt!r}")
-        self.params, self.dt, self.loads = params, float(dt), loads
-        self._core = make_core(params)
-        self.t = float(t0)
-        self.x: list[float] = [float(v) for v in x0]
-
-    @property
-    def state(self) -> np.ndarray:
-        return np.array(self.x)
-
-    def _tau(self, t: float, x: Sequence[float]) -> Sequence[float]:
-        return _ZERO3 if self.loads is None else self.loads(t, x)
+        super().__init__(make_core(params), x0, dt, loads, t0, name="model boat",
+                         n_states=N_STATES, n_loads=3, domain_error=ModelBoatDomainError)
+        self.params = params
 
     def step(self, delta_port: float, delta_stbd: float, n_port: float, n_stbd: float
              ) -> list[float]:
         """Advance by ``dt`` with actual rudder angles [rad] and propeller speeds [rpm]."""
-        self.x = rk4_step(self._core, self.t, self.x, self.dt,
-                          (delta_port, delta_stbd, n_port, n_stbd), self._tau)
-        self.t += self.dt
-        return self.x
+        return self._rk4((delta_port, delta_stbd, n_port, n_stbd))
 
 
 def trim_propeller_rpm(params: ModelBoatParams, u_mps: float) -> float:

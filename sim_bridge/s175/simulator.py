@@ -12,14 +12,13 @@ from typing import Literal
 
 import numpy as np
 
-from sim_bridge.rk4 import rk4_step
+from sim_bridge.rk4 import Rk4Plant
 from sim_bridge.s175.model import N_STATES, ModelDomainError, make_core
 from sim_bridge.s175.params import S175Params
 
 __all__ = ["ExternalLoads", "S175Simulator", "Trajectory", "initial_state"]
 
 ExternalLoads = Callable[[float, Sequence[float]], Sequence[float]]
-_ZERO4 = (0.0, 0.0, 0.0, 0.0)
 
 
 def initial_state(u_mps: float, n_rpm: float, *, psi_rad: float = 0.0, x_m: float = 0.0,
@@ -37,37 +36,23 @@ class Trajectory:
     u: np.ndarray
 
 
-class S175Simulator:
+class S175Simulator(Rk4Plant):
     """Advance the S175 state by ``dt`` per ``step``; ``t`` and ``x`` are its only state."""
 
     def __init__(self, params: S175Params, x0: Sequence[float], dt: float = 0.1, *,
                  loads: ExternalLoads | None = None, t0: float = 0.0,
                  method: Literal["rk4", "solve_ivp"] = "rk4") -> None:
-        if len(x0) != N_STATES:
-            raise ModelDomainError(f"S175: initial state needs 10 values, got {len(x0)}")
-        if not (dt > 0.0 and np.isfinite(dt)):
-            raise ValueError(f"S175 simulator: dt must be positive and finite, got {dt!r}")
         if method not in ("rk4", "solve_ivp"):
             raise ValueError(f"S175 simulator: method must be 'rk4' or 'solve_ivp', got {method!r}")
-        self.params, self.dt, self.loads, self.method = params, float(dt), loads, method
-        self._core = make_core(params)
-        self.t = float(t0)
-        self.x: list[float] = [float(v) for v in x0]
-
-    @property
-    def state(self) -> np.ndarray:
-        return np.array(self.x)
-
-    def _tau(self, t: float, x: Sequence[float]) -> Sequence[float]:
-        return _ZERO4 if self.loads is None else self.loads(t, x)
+        super().__init__(make_core(params), x0, dt, loads, t0, name="S175", n_states=N_STATES,
+                         n_loads=4, domain_error=ModelDomainError)
+        self.params, self.method = params, method
 
     def step(self, delta_c: float, n_c: float) -> list[float]:
         """One step with the commands held (zero-order hold); returns the new state."""
         if self.method == "solve_ivp":
             return self._step_ivp(delta_c, n_c)
-        self.x = rk4_step(self._core, self.t, self.x, self.dt, (delta_c, n_c), self._tau)
-        self.t += self.dt
-        return self.x
+        return self._rk4((delta_c, n_c))
 
     def _step_ivp(self, delta_c: float, n_c: float) -> list[float]:
         from scipy.integrate import solve_ivp
